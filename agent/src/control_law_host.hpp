@@ -1,0 +1,62 @@
+// Runs one agent's control law: gives it its setup, calls it at each control step, and turns
+// whatever goes wrong inside it (an exception, a non-finite command) into a ControlLawError
+// naming the agent and the step. The same host serves agents in the server and in their own
+// process.
+#pragma once
+
+#include "plugin_loader.hpp"
+#include "world.hpp"
+
+#include <ascari/control_law.hpp>
+
+#include <span>
+#include <stdexcept>
+#include <string>
+
+namespace ascari {
+
+class ControlLawError : public std::runtime_error {
+public:
+  ControlLawError(const std::string& agent, std::uint64_t step, const std::string& message)
+      : std::runtime_error("agent '" + agent + "', step " + std::to_string(step) + ": " + message), agent_(agent), step_(step) {}
+  const std::string& agent() const { return agent_; }
+  std::uint64_t step() const { return step_; }
+
+private:
+  std::string agent_;
+  std::uint64_t step_;
+};
+
+class ControlLawHost final : public AgentSetup {
+public:
+  // Loads the agent's CONTROLLER (throws ConfigError at its place in the config when it cannot).
+  ControlLawHost(const WorldConfig& world, const AgentConfig& agent, PluginLoader& plugins);
+
+  void init();
+  void control(double time, std::uint64_t step, std::span<const double> state, std::span<double> command);
+  void reset();
+  void destroy();
+
+  // AgentSetup
+  const std::string& name() const override { return agent_->name; }
+  const std::string& behavior() const override { return behavior_->name; }
+  const std::vector<std::string>& state_names() const override { return behavior_->states; }
+  const std::vector<std::string>& command_names() const override { return behavior_->commands; }
+  const Parameters& parameters() const override { return agent_->parameters; }
+  const Parameters& world() const override { return world_->world; }
+  double control_period() const override { return world_->control_period(); }
+  std::uint64_t seed() const override { return agent_->seed; }
+
+private:
+  template <class Call>
+  void guarded(std::uint64_t step, const char* phase, Call&& call);
+
+  const WorldConfig* world_;
+  const AgentConfig* agent_;
+  const BehaviorConfig* behavior_;
+  PluginObject<ControlLaw> law_;
+  ControlStep step_;
+  bool destroyed_ = false;
+};
+
+}  // namespace ascari

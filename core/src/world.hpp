@@ -1,0 +1,81 @@
+// The world as the config file describes it: behaviours with their dynamics, agents with
+// their initial states and parameters, and the simulation settings. Loading checks
+// everything, so that a run never starts on a config that cannot work.
+#pragma once
+
+#include "diagnostics.hpp"
+#include "expression.hpp"
+
+#include <ascari/value.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ascari {
+
+enum class Integrator { euler, rk4 };
+
+struct CommunicationArea {
+  double radius = std::numeric_limits<double>::infinity();  // circle(R); infinite when not given
+  std::string text;
+};
+
+struct BehaviorConfig {
+  std::string name;
+  std::vector<std::string> states;
+  std::vector<std::string> commands;
+  std::vector<std::string> equations;           // DYNAMIC_MAP, aligned with states
+  std::vector<SourceLocation> equation_where;   // where each equation's text starts
+  std::string dynamics_plugin;                  // or a dynamics plugin instead of equations
+  SourceLocation dynamics_where;
+  SourceLocation where;
+};
+
+struct AgentConfig {
+  std::string name;
+  std::size_t behavior = 0;  // index into WorldConfig::behaviors
+  std::vector<double> initial;
+  bool simulated = true;
+  CommunicationArea area;
+  std::string controller;  // empty: no control law, commands stay zero
+  SourceLocation controller_where;
+  Parameters parameters;
+  std::uint64_t seed = 0;  // for the agent's control law
+  SourceLocation where;
+};
+
+struct WorldConfig {
+  std::string file;                 // as named by the user, for messages
+  std::filesystem::path directory;  // the config's folder, first in the plugin search path
+  double time_step = 0.001;
+  Integrator integrator = Integrator::euler;
+  std::uint64_t seed = 0;
+  std::optional<double> duration;
+  std::uint64_t control_every = 1;  // CONTROL_PERIOD in steps
+  std::uint64_t record_every = 1;   // RECORD_PERIOD in steps
+  NamedValues constants;            // numeric world variables, usable in expressions
+  Parameters world;                 // every world variable
+  std::vector<BehaviorConfig> behaviors;
+  std::vector<AgentConfig> agents;
+  std::vector<std::string> warnings;  // "file:line:column: warning: ..."
+
+  double control_period() const { return static_cast<double>(control_every) * time_step; }
+  std::uint64_t steps_for(double seconds) const;
+  // Union of all behaviours' state names, in order of first appearance.
+  std::vector<std::string> all_state_names() const;
+};
+
+struct LoadOverrides {
+  std::optional<std::uint64_t> seed;  // replaces SEED (it drives rand() in INITIAL and parameters)
+};
+
+// Both throw ConfigError naming file:line:column.
+WorldConfig load_world_file(const std::filesystem::path& file, const LoadOverrides& overrides = {});
+WorldConfig parse_world(const std::string& yaml_text, const std::string& file_label,
+                        const std::filesystem::path& directory, const LoadOverrides& overrides = {});
+
+}  // namespace ascari

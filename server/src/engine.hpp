@@ -1,0 +1,54 @@
+// The lockstep loop of the single-process server (the paper's Figure 3): each step gives
+// every agent its state, runs the due control laws, takes their commands, integrates, then
+// runs the communication phases. Control laws run on a worker pool, a chunk of agents per
+// thread; agents are independent within a step, so the result is the same for any thread
+// count.
+#pragma once
+
+#include "control_law_host.hpp"
+#include "integration.hpp"
+#include "state_database.hpp"
+#include "worker_pool.hpp"
+
+#include <memory>
+#include <vector>
+
+namespace ascari {
+
+class Engine {
+public:
+  // threads == 0: as many as the machine has cores, fewer for small worlds. Loads every
+  // plugin and initialises every control law; throws ConfigError or ControlLawError.
+  Engine(const WorldConfig& world, PluginLoader& plugins, unsigned threads = 1);
+  ~Engine();
+  Engine(const Engine&) = delete;
+  Engine& operator=(const Engine&) = delete;
+
+  // One TIME_STEP. Throws ControlLawError; the database then still holds the previous step's
+  // clock, and the run must stop.
+  void step();
+  // Initial states, zero commands, step 0; control laws are told to reset.
+  void reset();
+  // Calls destroy() on every control law (also done by the destructor).
+  void finish();
+
+  const StateDatabase& database() const { return database_; }
+  const WorldConfig& world() const { return *world_; }
+  unsigned threads() const { return pool_.size(); }
+
+private:
+  void advance(unsigned worker, std::size_t begin, std::size_t end, double t, std::uint64_t k, bool control_due);
+
+  const WorldConfig* world_;
+  StateDatabase database_;
+  std::vector<std::shared_ptr<const BehaviorModel>> models_;
+  std::vector<std::unique_ptr<DynamicsModule>> dynamics_;
+  std::vector<std::unique_ptr<ControlLawHost>> control_laws_;  // null for agents without CONTROLLER
+  std::vector<Workspace> workspaces_;                          // one per thread
+  WorkerPool pool_;
+  bool finished_ = false;
+};
+
+unsigned choose_thread_count(unsigned requested, std::size_t agents);
+
+}  // namespace ascari

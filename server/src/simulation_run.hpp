@@ -1,0 +1,40 @@
+// Drives an Engine for a run: how long, how fast (real-time factor), what is recorded, the
+// progress line and the summary. Stops cleanly on request (SIGINT) or on a failing control
+// law, with the record complete up to the last finished step.
+#pragma once
+
+#include "engine.hpp"
+
+#include <atomic>
+#include <filesystem>
+#include <optional>
+#include <ostream>
+#include <string>
+
+namespace ascari {
+
+struct RunOptions {
+  std::optional<double> duration;  // overrides DURATION; neither: until stopped
+  double real_time_factor = 0;     // 0: as fast as possible
+  std::filesystem::path record;    // empty: none
+  bool progress = false;           // a progress line updated in place on `progress_stream`
+};
+
+struct RunSummary {
+  std::size_t agents = 0;
+  std::uint64_t steps = 0;
+  double sim_time = 0;
+  double wall_time = 0;
+  double rtf = 0;
+  unsigned threads = 1;
+  bool interrupted = false;
+  std::string failure;  // empty when the run ended normally
+};
+
+RunSummary run_simulation(Engine& engine, const RunOptions& options, const std::atomic<bool>& stop_requested,
+                          std::ostream& progress_stream);
+
+std::string summary_text(const RunSummary& summary);
+void write_stats_json(const std::filesystem::path& file, const RunSummary& summary);  // throws std::runtime_error
+
+}  // namespace ascari
