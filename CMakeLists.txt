@@ -53,7 +53,8 @@ include(CMakePackageConfigHelpers)
 install(EXPORT ascariTargets NAMESPACE ascari:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ascari)
 configure_package_config_file(cmake/ascariConfig.cmake.in
   "${PROJECT_BINARY_DIR}/ascariConfig.cmake"
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ascari)
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ascari
+  PATH_VARS ASCARI_PLUGIN_SUBDIR)
 write_basic_package_version_file("${PROJECT_BINARY_DIR}/ascariConfigVersion.cmake"
   COMPATIBILITY SameMinorVersion)
 install(FILES "${PROJECT_BINARY_DIR}/ascariConfig.cmake" "${PROJECT_BINARY_DIR}/ascariConfigVersion.cmake"

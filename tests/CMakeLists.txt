@@ -1,1 +1,34 @@
+find_package(GTest 1.12 REQUIRED)
+include(GoogleTest)
 
+# Deliberately broken and instrumented plugins for the loader and engine tests.
+add_subdirectory(plugins)
+
+set(ASCARI_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_library(ascari_test_support STATIC support/process.cpp)
+target_include_directories(ascari_test_support PUBLIC support)
+
+function(ascari_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE ascari_server ascari_test_support GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    ASCARI_TEST_DATA_DIR="${ASCARI_TEST_DATA_DIR}"
+    ASCARI_PLUGIN_DIR="${ASCARI_PLUGIN_OUTPUT_DIRECTORY}"
+    ASCARI_TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins"
+    ASCARI_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(${name} go_to_goal unicycle ascari_test_plugins ascari-server)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+endfunction()
+
+ascari_add_test(test_core
+  core/test_value.cpp
+  core/test_expression.cpp
+  core/test_integration.cpp
+  core/test_plugin_loader.cpp)
+ascari_add_test(test_config config/test_world_loader.cpp config/test_bad_configs.cpp)
+ascari_add_test(test_engine server/test_engine.cpp server/test_cli.cpp)
+
+# A control law built out of tree against the installed package (find_package(ascari)).
+add_test(NAME out_of_tree_control_law COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/check.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(out_of_tree_control_law PROPERTIES TIMEOUT 300)

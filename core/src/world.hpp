@@ -65,7 +65,7 @@ struct WorldConfig {
 
   double control_period() const { return static_cast<double>(control_every) * time_step; }
   std::uint64_t steps_for(double seconds) const;
-  // Union of all behaviours' state names, in order of first appearance.
+  // Union of the state names of the agents' behaviours, in order of first appearance.
   std::vector<std::string> all_state_names() const;
 };
 

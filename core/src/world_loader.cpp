@@ -497,8 +497,8 @@ std::uint64_t WorldConfig::steps_for(double seconds) const {
 
 std::vector<std::string> WorldConfig::all_state_names() const {
   std::vector<std::string> out;
-  for (const BehaviorConfig& b : behaviors)
-    for (const std::string& s : b.states)
+  for (const AgentConfig& a : agents)
+    for (const std::string& s : behaviors[a.behavior].states)
       if (std::find(out.begin(), out.end(), s) == out.end()) out.push_back(s);
   return out;
 }

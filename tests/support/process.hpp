@@ -1,0 +1,44 @@
+// Runs real executables from tests: spawn with arguments, capture stdout and stderr, wait
+// with a deadline (a hung child is killed and reported, never left behind).
+#pragma once
+
+#include <chrono>
+#include <string>
+#include <sys/types.h>
+#include <vector>
+
+namespace ascari::test {
+
+struct ProcessResult {
+  int exit_code = -1;  // -1 when killed by a signal
+  int signal = 0;
+  bool timed_out = false;
+  std::string out;
+  std::string err;
+};
+
+class Process {
+public:
+  // Starts argv[0] (a path) with its output captured.
+  explicit Process(const std::vector<std::string>& argv, const std::vector<std::string>& extra_env = {});
+  ~Process();
+  Process(const Process&) = delete;
+  Process& operator=(const Process&) = delete;
+
+  pid_t pid() const { return pid_; }
+  void send(int signal) const;
+  // Reads the output until the child exits or the deadline passes (then kills it).
+  ProcessResult wait(std::chrono::milliseconds deadline = std::chrono::seconds(60));
+
+private:
+  pid_t pid_ = -1;
+  int out_ = -1, err_ = -1;
+  bool waited_ = false;
+};
+
+ProcessResult run(const std::vector<std::string>& argv, std::chrono::milliseconds deadline = std::chrono::seconds(60));
+
+std::string read_file(const std::string& path);
+std::string temp_path(const std::string& name);  // a fresh path in a per-test-process folder
+
+}  // namespace ascari::test
