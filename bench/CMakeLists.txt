@@ -1,1 +1,14 @@
+find_package(benchmark 1.7 REQUIRED)
 
+# Micro-benchmarks: ns per agent-step of the integrators, the expression map and the native
+# dynamics plugin, and of one control-law call.
+add_executable(bench_dynamics bench_dynamics.cpp)
+target_link_libraries(bench_dynamics PRIVATE ascari_server benchmark::benchmark)
+target_compile_definitions(bench_dynamics PRIVATE ASCARI_PLUGIN_DIR="${ASCARI_PLUGIN_OUTPUT_DIRECTORY}")
+add_dependencies(bench_dynamics go_to_goal unicycle)
+
+# Whole-engine figures: the paper's 30-robot scenario, 1,000 agents, memory for 10,000.
+add_executable(bench_engine bench_engine.cpp)
+target_link_libraries(bench_engine PRIVATE ascari_server fmt::fmt)
+target_compile_definitions(bench_engine PRIVATE ASCARI_PLUGIN_DIR="${ASCARI_PLUGIN_OUTPUT_DIRECTORY}")
+add_dependencies(bench_engine go_to_goal unicycle)

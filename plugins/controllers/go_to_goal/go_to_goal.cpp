@@ -39,13 +39,16 @@ public:
 
   void control(ascari::ControlStep& step) override {
     const double dx = goal_[0] - step.state(x_), dy = goal_[1] - step.state(y_);
-    const double distance = std::hypot(dx, dy);
+    // sqrt rather than hypot, and a rounding wrap rather than remainder: this runs for every
+    // agent at every control step, and those two libm calls were a third of its cost.
+    const double distance = std::sqrt(dx * dx + dy * dy);
     if (distance < tolerance_) {
       step.command(v_, 0.0);
       step.command(w_, 0.0);
       return;
     }
-    const double error = std::remainder(std::atan2(dy, dx) - step.state(theta_), 2.0 * M_PI);
+    const double raw = std::atan2(dy, dx) - step.state(theta_);
+    const double error = raw - 2.0 * M_PI * std::nearbyint(raw / (2.0 * M_PI));
     // Turn on the spot first when the goal is behind.
     const double alignment = std::max(0.0, std::cos(error));
     step.command(v_, std::clamp(k_v_ * distance * alignment, -v_max_, v_max_));

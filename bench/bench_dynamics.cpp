@@ -1,0 +1,54 @@
+// ns per agent-step of one integration step (expression map vs native plugin, Euler vs RK4)
+// and of one control-law call, over a ring of 1,000 agents.
+#include "control_law_host.hpp"
+#include "integration.hpp"
+#include "scenario.hpp"
+#include "state_database.hpp"
+
+#include <benchmark/benchmark.h>
+
+namespace {
+
+using namespace ascari;
+
+void integrate(benchmark::State& bench, bool native, Integrator method) {
+  WorldConfig world = parse_world(bench::ring_world(1000, native, false), "ring.yaml", {});
+  PluginLoader plugins({ASCARI_PLUGIN_DIR});
+  auto model = std::make_shared<const BehaviorModel>(world.behaviors[0], world, plugins);
+  Workspace workspace({model});
+  StateDatabase db(world);
+  for (std::size_t i = 0; i < db.size(); ++i) db.command(i)[0] = 1.0, db.command(i)[1] = 0.1;
+  IntegratedDynamics dynamics(0, method);
+  for (auto _ : bench) {
+    for (std::size_t i = 0; i < db.size(); ++i) dynamics.advance(0.0, 0.001, db.state(i), db.command(i), workspace);
+    benchmark::ClobberMemory();
+  }
+  bench.SetItemsProcessed(bench.iterations() * static_cast<std::int64_t>(db.size()));
+  bench.counters["ns_per_agent_step"] =
+      benchmark::Counter(static_cast<double>(bench.iterations() * db.size()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void control(benchmark::State& bench) {
+  WorldConfig world = parse_world(bench::ring_world(1000, true), "ring.yaml", {});
+  PluginLoader plugins({ASCARI_PLUGIN_DIR});
+  StateDatabase db(world);
+  std::vector<std::unique_ptr<ControlLawHost>> laws;
+  for (const AgentConfig& a : world.agents) laws.push_back(std::make_unique<ControlLawHost>(world, a, plugins));
+  for (auto& law : laws) law->init();
+  for (auto _ : bench) {
+    for (std::size_t i = 0; i < db.size(); ++i) laws[i]->control(0.0, 0, db.state(i), db.command(i));
+    benchmark::ClobberMemory();
+  }
+  bench.SetItemsProcessed(bench.iterations() * static_cast<std::int64_t>(db.size()));
+  bench.counters["ns_per_agent_step"] =
+      benchmark::Counter(static_cast<double>(bench.iterations() * db.size()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(integrate, euler_expression_map, false, ascari::Integrator::euler);
+BENCHMARK_CAPTURE(integrate, euler_native_plugin, true, ascari::Integrator::euler);
+BENCHMARK_CAPTURE(integrate, rk4_expression_map, false, ascari::Integrator::rk4);
+BENCHMARK_CAPTURE(integrate, rk4_native_plugin, true, ascari::Integrator::rk4);
+BENCHMARK(control)->Name("control_law_go_to_goal");
+BENCHMARK_MAIN();
