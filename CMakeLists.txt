@@ -29,6 +29,7 @@ find_package(muparser 2.3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
 
 include(cmake/AscariPlugin.cmake)
 
@@ -36,6 +37,7 @@ option(ASCARI_BUILD_TESTS "Build the test suite" ON)
 option(ASCARI_BUILD_BENCHMARKS "Build the benchmarks" ON)
 
 add_subdirectory(core)
+add_subdirectory(comm)
 add_subdirectory(agent)
 add_subdirectory(server)
 add_subdirectory(plugins)

@@ -4,3 +4,11 @@ install(DIRECTORY include/ascari DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 add_library(ascari_agent STATIC src/control_law_host.cpp)
 target_include_directories(ascari_agent PUBLIC src)
 target_link_libraries(ascari_agent PUBLIC ascari_core)
+
+# An agent process: the client loop over TCP, and ascari-agent's command line.
+add_library(ascari_agent_process STATIC src/agent_process.cpp src/agent_cli.cpp)
+target_link_libraries(ascari_agent_process PUBLIC ascari_agent ascari_comm Boost::headers Threads::Threads PRIVATE CLI11::CLI11)
+
+add_executable(ascari-agent main.cpp)
+target_link_libraries(ascari-agent PRIVATE ascari_agent_process)
+install(TARGETS ascari-agent)

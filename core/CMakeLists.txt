@@ -14,6 +14,7 @@ install(DIRECTORY include/ascari DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # the plugin loader.
 add_library(ascari_core STATIC
   src/diagnostics.cpp
+  src/digest.cpp
   src/expression.cpp
   src/integration.cpp
   src/plugin_loader.cpp

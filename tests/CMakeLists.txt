@@ -28,7 +28,15 @@ ascari_add_test(test_core
   core/test_plugin_loader.cpp)
 ascari_add_test(test_config config/test_world_loader.cpp config/test_bad_configs.cpp)
 ascari_add_test(test_engine server/test_engine.cpp server/test_cli.cpp)
+ascari_add_test(test_wire comm/test_wire.cpp)
+ascari_add_test(test_agent_processes server/test_agent_processes.cpp)
+add_dependencies(test_agent_processes ascari-agent ascari-launch)
 
 # A control law built out of tree against the installed package (find_package(ascari)).
 add_test(NAME out_of_tree_control_law COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/check.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(out_of_tree_control_law PROPERTIES TIMEOUT 300)
+
+# A short bounded libFuzzer run of the frame decoder (clang from Debian); longer runs:
+# tests/fuzz/run_fuzz.sh SECONDS
+add_test(NAME fuzz_frame_decoder_short COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh 20)
+set_tests_properties(fuzz_frame_decoder_short PROPERTIES TIMEOUT 300 ENVIRONMENT "FUZZ_WORK=${CMAKE_CURRENT_BINARY_DIR}/fuzz")

@@ -26,9 +26,16 @@ std::optional<std::size_t> StateDatabase::find(std::string_view name) const {
   return it->second;
 }
 
+void StateDatabase::freeze(std::size_t i) {
+  frozen_[i] = 1;
+  const std::span<double> u = command(i);
+  std::fill(u.begin(), u.end(), 0.0);
+}
+
 void StateDatabase::reset(const WorldConfig& world) {
   for (std::size_t i = 0; i < agents_.size(); ++i) std::copy(world.agents[i].initial.begin(), world.agents[i].initial.end(), state(i).begin());
   std::fill(commands_.begin(), commands_.end(), 0.0);
+  frozen_.assign(agents_.size(), 0);
   set_clock(0, 0.0);
 }
 

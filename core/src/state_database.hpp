@@ -43,6 +43,11 @@ public:
     return {commands_.data() + agents_[i].command_offset, agents_[i].command_count};
   }
 
+  // A frozen agent keeps its last state and zero commands: its process was lost and the
+  // world goes on without it (ON_AGENT_FAILURE: freeze).
+  bool frozen(std::size_t i) const { return frozen_[i] != 0; }
+  void freeze(std::size_t i);
+
   std::uint64_t step() const { return step_; }
   double time() const { return time_; }
   void set_clock(std::uint64_t step, double time) {
@@ -50,7 +55,7 @@ public:
     time_ = time;
   }
 
-  // Back to the initial states, zero commands, step 0.
+  // Back to the initial states, zero commands, nobody frozen, step 0.
   void reset(const WorldConfig& world);
 
 private:
@@ -59,6 +64,7 @@ private:
   std::unordered_map<std::string, std::size_t> by_name_;
   std::vector<double> states_;
   std::vector<double> commands_;
+  std::vector<std::uint8_t> frozen_;
   std::uint64_t step_ = 0;
   double time_ = 0.0;
 };

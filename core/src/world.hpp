@@ -41,6 +41,7 @@ struct AgentConfig {
   std::vector<double> initial;
   bool simulated = true;
   CommunicationArea area;
+  bool process = false;    // PROCESS: process - the control law runs in an ascari-agent process
   std::string controller;  // empty: no control law, commands stay zero
   SourceLocation controller_where;
   Parameters parameters;
@@ -57,6 +58,7 @@ struct WorldConfig {
   std::optional<double> duration;
   std::uint64_t control_every = 1;  // CONTROL_PERIOD in steps
   std::uint64_t record_every = 1;   // RECORD_PERIOD in steps
+  std::string on_agent_failure = "stop";  // ON_AGENT_FAILURE: stop | freeze
   NamedValues constants;            // numeric world variables, usable in expressions
   Parameters world;                 // every world variable
   std::vector<BehaviorConfig> behaviors;

@@ -12,12 +12,15 @@ unsigned choose_thread_count(unsigned requested, std::size_t agents) {
   return static_cast<unsigned>(std::clamp<std::size_t>(agents / 256, 1, cores));
 }
 
-Engine::Engine(const WorldConfig& world, PluginLoader& plugins, unsigned threads)
+Engine::Engine(const WorldConfig& world, PluginLoader& plugins, unsigned threads, std::vector<bool> remote)
     : world_(&world), database_(world), pool_(choose_thread_count(threads, world.agents.size())) {
+  remote.resize(world.agents.size(), false);
   for (const BehaviorConfig& b : world.behaviors) models_.push_back(std::make_shared<const BehaviorModel>(b, world, plugins));
-  for (const AgentConfig& a : world.agents) {
+  for (std::size_t i = 0; i < world.agents.size(); ++i) {
+    const AgentConfig& a = world.agents[i];
     dynamics_.push_back(std::make_unique<IntegratedDynamics>(a.behavior, world.integrator));
-    control_laws_.push_back(a.controller.empty() ? nullptr : std::make_unique<ControlLawHost>(world, a, plugins));
+    const bool local_law = !a.controller.empty() && !remote[i];
+    control_laws_.push_back(local_law ? std::make_unique<ControlLawHost>(world, a, plugins) : nullptr);
   }
   for (unsigned w = 0; w < pool_.size(); ++w) workspaces_.emplace_back(models_);
   for (auto& law : control_laws_)
@@ -39,14 +42,23 @@ void Engine::finish() {
     if (law) law->destroy();
 }
 
-void Engine::advance(unsigned worker, std::size_t begin, std::size_t end, double t, std::uint64_t k, bool control_due) {
+void Engine::control(std::size_t begin, std::size_t end, double t, std::uint64_t k) {
+  for (std::size_t i = begin; i < end; ++i)
+    if (control_laws_[i] && !database_.frozen(i)) control_laws_[i]->control(t, k, database_.state(i), database_.command(i));
+}
+
+void Engine::integrate(unsigned worker, std::size_t begin, std::size_t end, double t) {
   Workspace& workspace = workspaces_[worker];
-  const double dt = world_->time_step;
-  for (std::size_t i = begin; i < end; ++i) {
-    const std::span<double> x = database_.state(i);
-    const std::span<double> u = database_.command(i);
-    if (control_due && control_laws_[i]) control_laws_[i]->control(t, k, x, u);
-    dynamics_[i]->advance(t, dt, x, u, workspace);
+  for (std::size_t i = begin; i < end; ++i)
+    if (!database_.frozen(i)) dynamics_[i]->advance(t, world_->time_step, database_.state(i), database_.command(i), workspace);
+}
+
+template <class Pass>
+void Engine::for_all_agents(const Pass& pass) {
+  if (pool_.size() == 1) {
+    pass(0, 0, database_.size());
+  } else {
+    pool_.run(database_.size(), pass);
   }
 }
 
@@ -54,11 +66,22 @@ void Engine::step() {
   const std::uint64_t k = database_.step();
   const double t = database_.time();
   const bool control_due = k % world_->control_every == 0;
-  const std::size_t n = database_.size();
-  if (pool_.size() == 1) {
-    advance(0, 0, n, t, k, control_due);
+  if (!remote_ || !remote_->active()) {
+    if (remote_ && (k & 255) == 0) remote_->poll();
+    // Agents are independent within a step: control and integrate each in one pass.
+    for_all_agents([&](unsigned worker, std::size_t begin, std::size_t end) {
+      if (control_due) control(begin, end, t, k);
+      integrate(worker, begin, end, t);
+    });
+  } else if (control_due) {
+    // Agent processes compute while the local control laws run.
+    remote_->send_states(database_);
+    for_all_agents([&](unsigned, std::size_t begin, std::size_t end) { control(begin, end, t, k); });
+    remote_->receive_commands(database_);
+    for_all_agents([&](unsigned worker, std::size_t begin, std::size_t end) { integrate(worker, begin, end, t); });
   } else {
-    pool_.run(n, [&](unsigned worker, std::size_t begin, std::size_t end) { advance(worker, begin, end, t, k, control_due); });
+    if ((k & 255) == 0) remote_->poll();
+    for_all_agents([&](unsigned worker, std::size_t begin, std::size_t end) { integrate(worker, begin, end, t); });
   }
   // Communication phases (channel filter update, message forwarding) join here with the
   // communication facility.

@@ -7,6 +7,7 @@
 
 #include "control_law_host.hpp"
 #include "integration.hpp"
+#include "remote_agents.hpp"
 #include "state_database.hpp"
 #include "worker_pool.hpp"
 
@@ -17,12 +18,17 @@ namespace ascari {
 
 class Engine {
 public:
-  // threads == 0: as many as the machine has cores, fewer for small worlds. Loads every
-  // plugin and initialises every control law; throws ConfigError or ControlLawError.
-  Engine(const WorldConfig& world, PluginLoader& plugins, unsigned threads = 1);
+  // threads == 0: as many as the machine has cores, fewer for small worlds. remote[i]: agent
+  // i's control law runs in an agent process (see attach). Loads every plugin and initialises
+  // every local control law; throws ConfigError or ControlLawError.
+  Engine(const WorldConfig& world, PluginLoader& plugins, unsigned threads = 1, std::vector<bool> remote = {});
   ~Engine();
   Engine(const Engine&) = delete;
   Engine& operator=(const Engine&) = delete;
+
+  // Where the commands of remote agents come from; must outlive the engine's steps.
+  void attach(RemoteAgents* remote) { remote_ = remote; }
+  StateDatabase& database() { return database_; }
 
   // One TIME_STEP. Throws ControlLawError; the database then still holds the previous step's
   // clock, and the run must stop.
@@ -37,7 +43,10 @@ public:
   unsigned threads() const { return pool_.size(); }
 
 private:
-  void advance(unsigned worker, std::size_t begin, std::size_t end, double t, std::uint64_t k, bool control_due);
+  void control(std::size_t begin, std::size_t end, double t, std::uint64_t k);
+  void integrate(unsigned worker, std::size_t begin, std::size_t end, double t);
+  template <class Pass>
+  void for_all_agents(const Pass& pass);
 
   const WorldConfig* world_;
   StateDatabase database_;
@@ -46,6 +55,7 @@ private:
   std::vector<std::unique_ptr<ControlLawHost>> control_laws_;  // null for agents without CONTROLLER
   std::vector<Workspace> workspaces_;                          // one per thread
   WorkerPool pool_;
+  RemoteAgents* remote_ = nullptr;
   bool finished_ = false;
 };
 

@@ -1,5 +1,7 @@
 #include "server_cli.hpp"
 
+#include "agent_server.hpp"
+#include "digest.hpp"
 #include "engine.hpp"
 #include "simulation_run.hpp"
 
@@ -10,6 +12,8 @@
 
 #include <atomic>
 #include <csignal>
+#include <cstdlib>
+#include <fstream>
 #include <iostream>
 
 namespace ascari {
@@ -18,6 +22,8 @@ namespace {
 
 std::atomic<bool> stop_requested{false};
 extern "C" void request_stop(int) { stop_requested.store(true); }
+
+void log_line(const std::string& line) { std::cerr << "ascari-server: " << line << "\n"; }
 
 void print_plugins(PluginLoader& loader) {
   std::vector<std::string> problems;
@@ -47,6 +53,15 @@ struct Flags {
   bool quiet = false;
   bool check = false;
   bool list_plugins = false;
+  // agent processes
+  std::string bind = "127.0.0.1";
+  std::optional<std::uint16_t> port;
+  std::string port_file;
+  std::string process_agents;
+  std::optional<std::string> on_agent_failure;
+  double connect_timeout = 30;
+  double step_timeout = 2;
+  std::string token;
 };
 
 double parse_rtf(const std::string& text) {
@@ -62,24 +77,100 @@ double parse_rtf(const std::string& text) {
   return x;
 }
 
+// Which agents run in agent processes: the config's PROCESS, or --process-agents all|none|NAME,...
+std::vector<bool> remote_agents(const WorldConfig& world, const std::string& override_list) {
+  std::vector<bool> remote;
+  for (const AgentConfig& a : world.agents) remote.push_back(a.process);
+  if (override_list.empty()) return remote;
+  if (override_list == "all" || override_list == "none") return std::vector<bool>(world.agents.size(), override_list == "all");
+  std::fill(remote.begin(), remote.end(), false);
+  std::size_t start = 0;
+  while (start <= override_list.size()) {
+    const std::size_t end = std::min(override_list.find(',', start), override_list.size());
+    const std::string name = override_list.substr(start, end - start);
+    if (!name.empty()) {
+      const auto a = std::find_if(world.agents.begin(), world.agents.end(), [&](const AgentConfig& c) { return c.name == name; });
+      if (a == world.agents.end()) throw CLI::ValidationError("--process-agents", "no agent '" + name + "' in " + world.file);
+      remote[static_cast<std::size_t>(a - world.agents.begin())] = true;
+    }
+    start = end + 1;
+  }
+  return remote;
+}
+
+NetworkOptions network_options(const Flags& flags, const WorldConfig& world) {
+  NetworkOptions n;
+  n.bind = flags.bind;
+  n.port = flags.port.value_or(n.port);
+  n.token = flags.token;
+  n.connect_timeout = std::chrono::milliseconds(static_cast<long long>(flags.connect_timeout * 1000));
+  n.step_timeout = std::chrono::milliseconds(static_cast<long long>(flags.step_timeout * 1000));
+  n.on_agent_failure = world.on_agent_failure == "freeze" ? FailurePolicy::freeze : FailurePolicy::stop;
+  if (flags.on_agent_failure) n.on_agent_failure = *flags.on_agent_failure == "freeze" ? FailurePolicy::freeze : FailurePolicy::stop;
+  return n;
+}
+
+// Listens for agent processes (and, later, observers). A world without agent processes runs
+// without a port when the default one is taken.
+std::unique_ptr<AgentServer> listen(const Flags& flags, const WorldConfig& world, Engine& engine, const std::vector<bool>& remote) {
+  const bool needed = std::find(remote.begin(), remote.end(), true) != remote.end();
+  std::unique_ptr<AgentServer> server;
+  try {
+    server = std::make_unique<AgentServer>(engine.database(), remote, file_digest(flags.config), world.seed,
+                                           network_options(flags, world), log_line);
+  } catch (const std::runtime_error& e) {
+    if (needed || flags.port) throw;
+    if (!flags.quiet) log_line(std::string(e.what()) + "; running without a port");
+    return nullptr;
+  }
+  if (needed || flags.port) log_line(fmt::format("listening on {}:{}", flags.bind, server->port()));
+  if (!flags.port_file.empty()) {
+    // Written whole and renamed, so that a reader never sees half a number.
+    const std::string partial = flags.port_file + ".partial";
+    std::ofstream(partial) << server->port() << "\n";
+    std::error_code ec;
+    std::filesystem::rename(partial, flags.port_file, ec);
+    if (ec) throw std::runtime_error("cannot write the port file " + flags.port_file + ": " + ec.message());
+  }
+  if (needed) {
+    std::size_t count = static_cast<std::size_t>(std::count(remote.begin(), remote.end(), true));
+    log_line(fmt::format("waiting for {} agent{} in agent processes", count, count == 1 ? "" : "s"));
+    try {
+      server->wait_for_agents();
+    } catch (const std::exception& e) {
+      server->shutdown(e.what(), true);  // the agents that did connect learn why
+      throw;
+    }
+  }
+  return server;
+}
+
 int run(const Flags& flags, double rtf) {
   const WorldConfig world = load_world_file(flags.config, LoadOverrides{flags.seed});
   for (const std::string& w : world.warnings) std::cerr << w << "\n";
   PluginLoader plugins(default_plugin_path(world.directory));
-  Engine engine(world, plugins, flags.threads);
+  const std::vector<bool> remote = remote_agents(world, flags.process_agents);
+  Engine engine(world, plugins, flags.threads, remote);
   if (flags.check) {
     std::cout << fmt::format("{}: OK ({} agents, {} behaviours, time step {} s)\n", flags.config, world.agents.size(),
                              world.behaviors.size(), world.time_step);
     return 0;
   }
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+  std::signal(SIGPIPE, SIG_IGN);
+  const std::unique_ptr<AgentServer> server = listen(flags, world, engine, remote);
+  if (server) engine.attach(server.get());
+
   RunOptions options;
   options.duration = flags.duration;
   options.real_time_factor = rtf;
   options.record = flags.record;
   options.progress = !flags.quiet && isatty(STDERR_FILENO);
-  std::signal(SIGINT, request_stop);
-  std::signal(SIGTERM, request_stop);
   const RunSummary summary = run_simulation(engine, options, stop_requested, std::cerr);
+  if (server)
+    server->shutdown(summary.failure.empty() ? (summary.interrupted ? "interrupted" : "finished") : summary.failure,
+                     !summary.failure.empty());
   if (!flags.stats.empty()) write_stats_json(flags.stats, summary);
   if (!flags.quiet) std::cout << summary_text(summary) << "\n";
   if (!summary.failure.empty()) {
@@ -94,6 +185,7 @@ int run(const Flags& flags, double rtf) {
 int server_main(int argc, char** argv) {
   CLI::App app{"ASCARI simulation server: runs the world described by CONFIG."};
   Flags flags;
+  if (const char* token = std::getenv("ASCARI_TOKEN")) flags.token = token;
   app.add_option("CONFIG", flags.config, "world config (YAML)");
   app.add_option("--duration", flags.duration, "simulated seconds to run (overrides DURATION)")->check(CLI::PositiveNumber);
   app.add_option("--rtf", flags.rtf, "real-time factor: 1 paces to the wall clock, 10 runs ten times faster, max flat out")
@@ -105,6 +197,20 @@ int server_main(int argc, char** argv) {
   app.add_flag("--quiet", flags.quiet, "no progress line and no summary");
   app.add_flag("--check", flags.check, "validate the config and its plugins, then exit");
   app.add_flag("--list-plugins", flags.list_plugins, "list every bundled and found plugin with its parameters");
+  app.add_option("--bind", flags.bind, "address to listen on for agent processes")->default_str("127.0.0.1");
+  app.add_option("--port", flags.port, "TCP port to listen on (default 7450; 0 takes a free port and prints it)");
+  app.add_option("--port-file", flags.port_file, "write the port listened on to this file");
+  app.add_option("--process-agents", flags.process_agents,
+                 "which agents run in agent processes: all, none, or NAME,... (overrides the config's PROCESS)");
+  app.add_option("--on-agent-failure", flags.on_agent_failure, "when an agent process dies or hangs: stop or freeze")
+      ->check(CLI::IsMember({"stop", "freeze"}));
+  app.add_option("--connect-timeout", flags.connect_timeout, "seconds to wait for every agent process to connect")
+      ->default_str("30")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--step-timeout", flags.step_timeout, "seconds an agent process may take to answer a step")
+      ->default_str("2")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--token", flags.token, "shared token agent processes must present (default: $ASCARI_TOKEN)");
   app.set_version_flag("--version", fmt::format("ascari-server {} (plugin ABI {})", ASCARI_VERSION, ASCARI_PLUGIN_ABI_VERSION));
 
   double rtf = 0;
@@ -132,9 +238,9 @@ int server_main(int argc, char** argv) {
   } catch (const ConfigError& e) {
     std::cerr << e.what() << "\n";
     return 2;
-  } catch (const ControlLawError& e) {
-    std::cerr << "ascari-server: error: " << e.what() << "\n";
-    return 1;
+  } catch (const CLI::ValidationError& e) {
+    std::cerr << "ascari-server: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "ascari-server: error: " << e.what() << "\n";
     return 1;

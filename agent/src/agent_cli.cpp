@@ -1,0 +1,90 @@
+#include "agent_cli.hpp"
+
+#include "agent_process.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdlib>
+#include <iostream>
+
+namespace ascari {
+
+namespace {
+
+std::vector<std::string> split(const std::string& list, char separator) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t end = std::min(list.find(separator, start), list.size());
+    if (end > start) out.push_back(list.substr(start, end - start));
+    start = end + 1;
+  }
+  return out;
+}
+
+// "host:port", "host" or ":port"; [v6]:port too.
+void parse_server(const std::string& text, AgentProcessOptions& options) {
+  std::string host = text, port;
+  if (!text.empty() && text.front() == '[') {
+    const std::size_t close = text.find(']');
+    if (close == std::string::npos) throw CLI::ValidationError("--server", "missing ']' in '" + text + "'");
+    host = text.substr(1, close - 1);
+    if (close + 1 < text.size() && text[close + 1] == ':') port = text.substr(close + 2);
+  } else if (const std::size_t colon = text.rfind(':'); colon != std::string::npos) {
+    host = text.substr(0, colon);
+    port = text.substr(colon + 1);
+  }
+  if (!host.empty()) options.host = host;
+  if (!port.empty()) {
+    char* end = nullptr;
+    const long p = std::strtol(port.c_str(), &end, 10);
+    if (*end != '\0' || p < 1 || p > 65535) throw CLI::ValidationError("--server", "bad port '" + port + "' in '" + text + "'");
+    options.port = static_cast<std::uint16_t>(p);
+  }
+}
+
+}  // namespace
+
+int agent_main(int argc, char** argv) {
+  CLI::App app{"ASCARI agent process: runs the control laws of the named agents of CONFIG, connected to ascari-server."};
+  std::string config, agents, server = "127.0.0.1:7450";
+  std::string token = std::getenv("ASCARI_TOKEN") ? std::getenv("ASCARI_TOKEN") : "";
+  double connect_timeout = 30;
+  bool quiet = false;
+  app.add_option("CONFIG", config, "world config (YAML), the same file as the server's")->required();
+  app.add_option("--agent", agents, "the agent (or comma-separated agents) this process runs")->required();
+  app.add_option("--server", server, "the server's HOST:PORT")->default_str("127.0.0.1:7450");
+  app.add_option("--token", token, "shared token the server requires (default: $ASCARI_TOKEN)");
+  app.add_option("--connect-timeout", connect_timeout, "seconds to keep trying to reach the server")
+      ->default_str("30")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--quiet", quiet, "no progress messages");
+  AgentProcessOptions options;
+  try {
+    app.parse(argc, argv);
+    parse_server(server, options);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  options.token = token;
+  options.connect_timeout = std::chrono::milliseconds(static_cast<long long>(connect_timeout * 1000));
+  const std::string prefix = "ascari-agent " + agents + ": ";
+  try {
+    AgentProcess process(config, split(agents, ','), options, [&](const std::string& line) {
+      if (!quiet) std::cerr << prefix << line << "\n";
+    });
+    process.run();
+    return 0;
+  } catch (const ConfigError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << prefix << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace ascari

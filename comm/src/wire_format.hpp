@@ -1,0 +1,180 @@
+// The wire format between ascari-server and its agent processes (docs/protocol.md): a fixed
+// 24-byte little-endian header, then a cereal portable-binary payload of the frame's type.
+#pragma once
+
+#include <cereal/cereal.hpp>
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <streambuf>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+namespace ascari::wire {
+
+inline constexpr std::uint32_t magic = 0x31435341;  // "ASC1" on the wire
+inline constexpr std::uint16_t protocol_version = 1;
+inline constexpr std::size_t header_size = 24;
+inline constexpr std::uint32_t default_max_payload = 16u << 20;
+
+enum class FrameType : std::uint16_t {
+  hello = 1,          // peer -> server: who I am
+  welcome = 2,        // server -> peer: accepted
+  refusal = 3,        // either way: not accepted, with the reason; the connection then closes
+  step_state = 4,     // server -> agent process: states of its agents for one control step
+  step_commands = 5,  // agent process -> server: their commands for that step
+  agent_failure = 6,  // agent process -> server: a control law failed
+  shutdown = 7,       // server -> peer: the run is over
+};
+const char* frame_type_name(FrameType type);
+
+struct FrameHeader {
+  std::uint16_t version = protocol_version;
+  FrameType type = FrameType::hello;
+  std::uint32_t sender = 0;  // agent id of the first agent a process hosts; 0 for the server
+  std::uint64_t step = 0;
+  std::uint32_t payload_size = 0;
+};
+
+// A peer that does not speak the protocol, or speaks it wrong.
+class ProtocolError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+void encode_header(const FrameHeader& header, std::span<std::uint8_t, header_size> out);
+// Checks magic, version and size against max_payload; throws ProtocolError naming the fault.
+FrameHeader decode_header(std::span<const std::uint8_t, header_size> in, std::uint32_t max_payload);
+
+// ---- bounded containers ------------------------------------------------------------------
+// Payloads serialise their strings and lists through these instead of cereal's own, so that a
+// length field is checked against the bytes actually left in the frame before anything is
+// allocated: a forged length can never make the decoder reserve gigabytes.
+
+namespace detail {
+// The bytes of the payload being decoded on this thread.
+class SpanSource : public std::streambuf {
+public:
+  explicit SpanSource(std::span<const std::uint8_t> in) {
+    char* begin = const_cast<char*>(reinterpret_cast<const char*>(in.data()));
+    setg(begin, begin, begin + in.size());
+  }
+  std::size_t left() const { return static_cast<std::size_t>(egptr() - gptr()); }
+};
+const SpanSource*& current_source();
+// Throws ProtocolError unless `count` elements of at least `min_bytes_each` fit in what is left.
+void check_length(std::uint64_t count, std::size_t min_bytes_each);
+}  // namespace detail
+
+template <class Archive>
+void text(Archive& a, std::string& s) {
+  if constexpr (Archive::is_saving::value) {
+    a(cereal::make_size_tag(static_cast<cereal::size_type>(s.size())));
+    a(cereal::binary_data(s.data(), s.size()));
+  } else {
+    cereal::size_type n = 0;
+    a(cereal::make_size_tag(n));
+    detail::check_length(n, 1);
+    s.resize(static_cast<std::size_t>(n));
+    a(cereal::binary_data(s.data(), s.size()));
+  }
+}
+
+template <class Archive, class T>
+void list(Archive& a, std::vector<T>& v) {
+  if constexpr (Archive::is_saving::value) {
+    a(cereal::make_size_tag(static_cast<cereal::size_type>(v.size())));
+  } else {
+    cereal::size_type n = 0;
+    a(cereal::make_size_tag(n));
+    // Every element takes at least its own size on the wire (numbers) or a size tag (the rest).
+    detail::check_length(n, std::is_arithmetic_v<T> ? sizeof(T) : sizeof(cereal::size_type));
+    v.resize(static_cast<std::size_t>(n));
+  }
+  for (T& item : v) {
+    if constexpr (std::is_same_v<T, std::string>) text(a, item);
+    else a(item);
+  }
+}
+
+// ---- payloads ----------------------------------------------------------------------------
+
+struct Hello {
+  std::string role = "agent";
+  std::uint32_t plugin_abi = 0;
+  std::vector<std::string> agents;  // the agents this process hosts
+  std::string config_digest;        // of the config file's bytes: both sides must run the same world
+  std::string token;
+  template <class Archive> void serialize(Archive& a) {
+    text(a, role);
+    a(plugin_abi);
+    list(a, agents);
+    text(a, config_digest);
+    text(a, token);
+  }
+};
+
+struct Welcome {
+  std::vector<std::uint32_t> agent_ids;  // aligned with Hello::agents
+  std::uint64_t seed = 0;                // the server's SEED (it may come from --seed)
+  template <class Archive> void serialize(Archive& a) {
+    list(a, agent_ids);
+    a(seed);
+  }
+};
+
+struct Refusal {
+  std::string reason;
+  template <class Archive> void serialize(Archive& a) { text(a, reason); }
+};
+
+struct AgentState {
+  std::uint32_t agent = 0;
+  std::vector<double> state;
+  template <class Archive> void serialize(Archive& a) {
+    a(agent);
+    list(a, state);
+  }
+};
+
+struct StepState {
+  double time = 0;
+  std::vector<AgentState> agents;
+  template <class Archive> void serialize(Archive& a) {
+    a(time);
+    list(a, agents);
+  }
+};
+
+struct AgentCommand {
+  std::uint32_t agent = 0;
+  std::vector<double> command;
+  template <class Archive> void serialize(Archive& a) {
+    a(agent);
+    list(a, command);
+  }
+};
+
+struct StepCommands {
+  std::vector<AgentCommand> agents;
+  template <class Archive> void serialize(Archive& a) { list(a, agents); }
+};
+
+struct AgentFailure {
+  std::string message;  // "agent 'NAME', step K: ..."
+  template <class Archive> void serialize(Archive& a) { text(a, message); }
+};
+
+struct Shutdown {
+  std::string reason;
+  bool failed = false;  // the run ended with an error (the reason)
+  template <class Archive> void serialize(Archive& a) {
+    text(a, reason);
+    a(failed);
+  }
+};
+
+}  // namespace ascari::wire

@@ -1,0 +1,104 @@
+// The wire format: header layout byte by byte, payload round trips, and every way a frame
+// can be wrong, each refused with a ProtocolError that says why.
+#include "frame_codec.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace ascari::wire;
+
+namespace {
+std::span<const std::uint8_t, header_size> header_of(std::span<const std::uint8_t> frame) {
+  return std::span<const std::uint8_t, header_size>(frame.data(), header_size);
+}
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ProtocolError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+}  // namespace
+
+TEST(Wire, HeaderLayoutIsFixedLittleEndian) {
+  FrameEncoder encoder;
+  const auto frame = encoder.encode(FrameType::step_state, 0x01020304, 0x1122334455667788ull, Refusal{"x"});
+  const std::vector<std::uint8_t> head(frame.begin(), frame.begin() + header_size);
+  const std::vector<std::uint8_t> expected = {'A', 'S', 'C', '1', 1, 0, 4, 0, 4, 3, 2, 1,
+                                              static_cast<std::uint8_t>(frame.size() - header_size), 0, 0, 0,
+                                              0x88, 0x77, 0x66, 0x55, 0x44, 0x33, 0x22, 0x11};
+  EXPECT_EQ(head, expected);
+  const FrameHeader h = decode_header(header_of(frame), default_max_payload);
+  EXPECT_EQ(h.type, FrameType::step_state);
+  EXPECT_EQ(h.sender, 0x01020304u);
+  EXPECT_EQ(h.step, 0x1122334455667788ull);
+  EXPECT_EQ(h.payload_size, frame.size() - header_size);
+}
+
+TEST(Wire, PayloadsRoundTrip) {
+  FrameEncoder encoder;
+  const StepState out{1.25, {{3, {1.0, -2.5, 1e300}}, {7, {}}}};
+  const auto frame = encoder.encode(FrameType::step_state, 0, 9, out);
+  StepState in;
+  decode_payload(frame.subspan(header_size), in);
+  ASSERT_EQ(in.agents.size(), 2u);
+  EXPECT_EQ(in.time, 1.25);
+  EXPECT_EQ(in.agents[0].agent, 3u);
+  EXPECT_EQ(in.agents[0].state, (std::vector<double>{1.0, -2.5, 1e300}));
+  EXPECT_TRUE(in.agents[1].state.empty());
+
+  const Hello hello{"agent", 1, {"a", "b_1"}, "0123456789abcdef", "secret"};
+  Hello back;
+  decode_payload(encoder.encode(FrameType::hello, 0, 0, hello).subspan(header_size), back);
+  EXPECT_EQ(back.agents, hello.agents);
+  EXPECT_EQ(back.token, "secret");
+  EXPECT_EQ(back.config_digest, hello.config_digest);
+}
+
+TEST(Wire, EncodingReusesItsBuffer) {
+  FrameEncoder encoder;
+  const StepCommands c{{{0, {1, 2}}, {1, {3, 4}}}};
+  const std::uint8_t* first = encoder.encode(FrameType::step_commands, 0, 1, c).data();
+  for (int k = 0; k < 100; ++k) EXPECT_EQ(encoder.encode(FrameType::step_commands, 0, k, c).data(), first);
+}
+
+TEST(Wire, RefusesBytesThatAreNotTheProtocol) {
+  std::array<std::uint8_t, header_size> junk{};
+  const std::string http = "GET / HTTP/1.1\r\nHost: x\r\n\r\n";
+  std::copy_n(http.begin(), header_size, junk.begin());
+  EXPECT_EQ(error_of([&] { decode_header(junk, default_max_payload); }), "not the ASCARI protocol (bad magic bytes)");
+}
+
+TEST(Wire, RefusesAnotherVersionAnUnknownTypeAndOversizeFrames) {
+  FrameEncoder encoder;
+  const auto frame = encoder.encode(FrameType::hello, 0, 0, Refusal{"r"});
+  std::array<std::uint8_t, header_size> h;
+  std::copy_n(frame.begin(), header_size, h.begin());
+  auto versioned = h;
+  versioned[4] = 2;
+  EXPECT_EQ(error_of([&] { decode_header(versioned, default_max_payload); }), "protocol version 2, this side speaks version 1");
+  auto typed = h;
+  typed[6] = 99;
+  EXPECT_EQ(error_of([&] { decode_header(typed, default_max_payload); }), "unknown frame type 99");
+  auto big = h;
+  big[12] = 0, big[13] = 0, big[14] = 0, big[15] = 0x10;  // 256 MiB
+  EXPECT_EQ(error_of([&] { decode_header(big, default_max_payload); }), "frame of 268435456 bytes is over the limit of 16777216");
+}
+
+TEST(Wire, RefusesTruncatedTrailingAndForgedPayloads) {
+  FrameEncoder encoder;
+  const auto frame = encoder.encode(FrameType::step_state, 0, 0, StepState{2.0, {{1, {1, 2, 3}}}});
+  const std::vector<std::uint8_t> payload(frame.begin() + header_size, frame.end());
+  StepState s;
+  const std::vector<std::uint8_t> truncated(payload.begin(), payload.end() - 3);
+  EXPECT_NE(error_of([&] { decode_payload(truncated, s); }).find("payload does not decode"), std::string::npos);
+  std::vector<std::uint8_t> trailing = payload;
+  trailing.push_back(0);
+  EXPECT_EQ(error_of([&] { decode_payload(trailing, s); }), "payload has 1 bytes left over");
+  // A list length of 2^60 elements must be refused before anything is allocated.
+  std::vector<std::uint8_t> forged = payload;
+  const std::size_t length_at = 1 + 8;  // endianness byte, time
+  for (int k = 0; k < 8; ++k) forged[length_at + k] = k == 7 ? 0x10 : 0;
+  EXPECT_NE(error_of([&] { decode_payload(forged, s); }).find("does not fit in the"), std::string::npos);
+  EXPECT_NE(error_of([&] { decode_payload(std::vector<std::uint8_t>{}, s); }).find("payload does not decode"), std::string::npos);
+}
