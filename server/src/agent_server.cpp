@@ -252,6 +252,8 @@ void AgentServer::wait_for_agents() {
     }
   }
   started_ = true;
+  for (const auto& session : sessions_)
+    if (session->welcomed_ && !session->agents_.empty()) agent_sessions_.push_back(session);
 }
 
 void AgentServer::poll() { io_.poll(); }
@@ -259,8 +261,8 @@ void AgentServer::poll() { io_.poll(); }
 void AgentServer::send_states(const StateDatabase& database) {
   awaited_step_ = database.step();
   replies_missing_ = 0;
-  for (const auto& session : std::vector<std::shared_ptr<Session>>(sessions_)) {
-    if (!session->welcomed_ || session->agents_.empty() || !session->open()) continue;
+  for (const auto& session : agent_sessions_) {
+    if (!session->open()) continue;
     session->state_out_.time = database.time();
     for (std::size_t k = 0; k < session->agents_.size(); ++k) {
       const std::span<const double> x = database.state(session->agents_[k]);
@@ -276,14 +278,14 @@ void AgentServer::receive_commands(StateDatabase& database) {
   const auto deadline = Clock::now() + options_.step_timeout;
   while (replies_missing_ > 0 && !failure_) {
     if (io_.run_one_until(deadline) == 0 && Clock::now() >= deadline) {
-      for (const auto& session : std::vector<std::shared_ptr<Session>>(sessions_))
-        if (session->welcomed_ && !session->replied_)
+      for (const auto& session : agent_sessions_)
+        if (!session->replied_)
           session->close("no reply within the step timeout of " + std::to_string(options_.step_timeout.count()) + " ms");
     }
   }
   if (failure_) throw AgentProcessError(*failure_);
-  for (const auto& session : sessions_) {
-    if (!session->welcomed_ || !session->replied_) continue;
+  for (const auto& session : agent_sessions_) {
+    if (!session->open()) continue;
     for (std::size_t k = 0; k < session->agents_.size(); ++k) {
       const std::vector<double>& u = session->commands_in_.agents[k].command;
       std::copy(u.begin(), u.end(), database.command(session->agents_[k]).begin());

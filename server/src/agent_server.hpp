@@ -79,7 +79,8 @@ private:
   std::uint64_t seed_;
   NetworkOptions options_;
   LogSink log_;
-  std::vector<std::shared_ptr<Session>> sessions_;
+  std::vector<std::shared_ptr<Session>> sessions_;        // every open connection
+  std::vector<std::shared_ptr<Session>> agent_sessions_;  // the agent processes, fixed once started
   std::vector<Session*> owner_;  // per agent: the session hosting it, once connected
   bool started_ = false;
   std::uint64_t awaited_step_ = 0;
