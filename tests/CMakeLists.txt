@@ -40,3 +40,7 @@ set_tests_properties(out_of_tree_control_law PROPERTIES TIMEOUT 300)
 # tests/fuzz/run_fuzz.sh SECONDS
 add_test(NAME fuzz_frame_decoder_short COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh 20)
 set_tests_properties(fuzz_frame_decoder_short PROPERTIES TIMEOUT 300 ENVIRONMENT "FUZZ_WORK=${CMAKE_CURRENT_BINARY_DIR}/fuzz")
+
+# Server and agent processes on two hosts (network namespaces joined by veth), with a token.
+add_test(NAME distributed_two_hosts COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/distributed/two_hosts.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+set_tests_properties(distributed_two_hosts PROPERTIES TIMEOUT 120)

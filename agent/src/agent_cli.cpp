@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <cstdlib>
 #include <iostream>
 
@@ -72,6 +73,7 @@ int agent_main(int argc, char** argv) {
   options.token = token;
   options.connect_timeout = std::chrono::milliseconds(static_cast<long long>(connect_timeout * 1000));
   const std::string prefix = "ascari-agent " + agents + ": ";
+  std::signal(SIGPIPE, SIG_IGN);  // a vanished server is an error to report, not a silent death
   try {
     AgentProcess process(config, split(agents, ','), options, [&](const std::string& line) {
       if (!quiet) std::cerr << prefix << line << "\n";

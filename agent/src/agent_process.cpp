@@ -14,6 +14,15 @@ using asio::ip::tcp;
 
 // The connection to the server, blocking: an agent process has nothing else to do while it
 // waits for its next step.
+namespace {
+// The server went away (exited, was killed, closed us): EOF or a reset, whichever the kernel saw.
+[[noreturn]] void lost(const boost::system::error_code& ec) {
+  if (ec == asio::error::eof || ec == asio::error::connection_reset || ec == asio::error::broken_pipe)
+    throw AgentLinkError("the server closed the connection");
+  throw AgentLinkError("lost the connection to the server: " + ec.message());
+}
+}  // namespace
+
 struct AgentProcess::Link {
   asio::io_context io;
   tcp::socket socket{io};
@@ -26,14 +35,13 @@ struct AgentProcess::Link {
     const std::span<const std::uint8_t> frame = encoder.encode(type, sender, step, p);
     boost::system::error_code ec;
     asio::write(socket, asio::buffer(frame.data(), frame.size()), ec);
-    if (ec) throw AgentLinkError("lost the connection to the server: " + ec.message());
+    if (ec) lost(ec);
   }
 
   wire::FrameHeader receive() {
     boost::system::error_code ec;
     asio::read(socket, asio::buffer(header), ec);
-    if (ec == asio::error::eof) throw AgentLinkError("the server closed the connection");
-    if (ec) throw AgentLinkError("lost the connection to the server: " + ec.message());
+    if (ec) lost(ec);
     wire::FrameHeader h;
     try {
       h = wire::decode_header(header, wire::default_max_payload);
@@ -42,7 +50,7 @@ struct AgentProcess::Link {
     }
     payload.resize(h.payload_size);
     asio::read(socket, asio::buffer(payload), ec);
-    if (ec) throw AgentLinkError("lost the connection to the server: " + ec.message());
+    if (ec) lost(ec);
     return h;
   }
 

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <sstream>
 #include <thread>
 
 using namespace ascari::test;
@@ -369,4 +370,32 @@ TEST(AgentProcesses, LaunchStopsEverythingOnCtrlCAndLeavesNoOrphans) {
   EXPECT_NE(r.out.find("interrupted"), std::string::npos) << r.out;
   const ProcessResult left = run({"/usr/bin/pgrep", "-f", config});
   EXPECT_EQ(left.out, "") << "processes left behind";
+}
+
+TEST(AgentProcesses, ALateAgentIsRefusedAndProcessComesFromTheConfig) {
+  const std::string config = temp_path("late.yaml");
+  {
+    std::ifstream base(ten_robots("late-base.yaml"));
+    std::ostringstream text;
+    text << base.rdbuf();
+    std::string yaml = text.str();
+    yaml.replace(yaml.find("    COUNT: 10\n"), 14, "    COUNT: 10\n    PROCESS: process\n");
+    yaml.replace(yaml.find("  - agent: r\n"), 13, "  - agent: solo\n    BEHAVIOR: unicycle\n    INITIAL: {x: 0, y: 0, theta: 0}\n  - agent: r\n");
+    std::ofstream(config) << yaml;
+  }
+  const std::string record = temp_path("late.csv");
+  Server server(config, {"--duration", "1e6", "--rtf", "10", "--record", record, "--process-agents", "r_0"});
+  auto agent = start_agent(config, "r_0", server);
+  wait_until_running(record);
+  const ProcessResult late = start_agent(config, "solo", server)->wait(std::chrono::seconds(10));
+  EXPECT_EQ(late.exit_code, 1);
+  EXPECT_NE(late.err.find("the simulation has already started"), std::string::npos) << late.err;
+  server.process->send(SIGINT);
+  EXPECT_EQ(server.process->wait().exit_code, 0);
+  EXPECT_EQ(agent->wait().exit_code, 0);
+
+  // Without --process-agents, the config's PROCESS decides: every r_* is awaited, solo is not.
+  Server from_config(config, {"--connect-timeout", "1"});
+  const ProcessResult r = from_config.process->wait(std::chrono::seconds(10));
+  EXPECT_NE(r.err.find("did not connect within 1 s: r_0, r_1, r_2, r_3, r_4, r_5, r_6, r_7, r_8, r_9\n"), std::string::npos) << r.err;
 }
