@@ -30,6 +30,7 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
+find_package(cereal 1.3 REQUIRED)
 
 include(cmake/AscariPlugin.cmake)
 

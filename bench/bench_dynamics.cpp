@@ -2,6 +2,7 @@
 // and of one control-law call, over a ring of 1,000 agents.
 #include "control_law_host.hpp"
 #include "integration.hpp"
+#include "mailbox.hpp"
 #include "scenario.hpp"
 #include "state_database.hpp"
 
@@ -32,8 +33,16 @@ void control(benchmark::State& bench) {
   WorldConfig world = parse_world(bench::ring_world(1000, true), "ring.yaml", {});
   PluginLoader plugins({ASCARI_PLUGIN_DIR});
   StateDatabase db(world);
+  std::vector<std::string> names;
+  for (const AgentConfig& a : world.agents) names.push_back(a.name);
+  const AgentDirectory directory(names);
+  std::vector<Mailbox> mailboxes(world.agents.size());
+  std::vector<std::unique_ptr<MailboxPort>> ports;
   std::vector<std::unique_ptr<ControlLawHost>> laws;
-  for (const AgentConfig& a : world.agents) laws.push_back(std::make_unique<ControlLawHost>(world, a, plugins));
+  for (std::uint32_t i = 0; i < world.agents.size(); ++i) {
+    ports.push_back(std::make_unique<MailboxPort>(directory, i, mailboxes[i]));
+    laws.push_back(std::make_unique<ControlLawHost>(world, world.agents[i], plugins, *ports[i]));
+  }
   for (auto& law : laws) law->init();
   for (auto _ : bench) {
     for (std::size_t i = 0; i < db.size(); ++i) laws[i]->control(0.0, 0, db.state(i), db.command(i));

@@ -4,8 +4,11 @@ add_library(ascari::plugin_api ALIAS ascari_plugin_api)
 target_include_directories(ascari_plugin_api INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/agent/include>
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/comm/include>
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/server/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(ascari_plugin_api INTERFACE cxx_std_20)
+target_link_libraries(ascari_plugin_api INTERFACE cereal::cereal)
 set_target_properties(ascari_plugin_api PROPERTIES EXPORT_NAME plugin_api)
 install(TARGETS ascari_plugin_api EXPORT ascariTargets)
 install(DIRECTORY include/ascari DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,5 +1,7 @@
 add_library(ascari_server STATIC
   src/agent_server.cpp
+  src/channel_chain.cpp
+  src/message_router.cpp
   src/engine.cpp
   src/record_writer.cpp
   src/server_cli.cpp
@@ -17,3 +19,4 @@ add_executable(ascari-launch launch.cpp src/launcher.cpp)
 target_include_directories(ascari-launch PRIVATE src)
 target_link_libraries(ascari-launch PRIVATE ascari_core)
 install(TARGETS ascari-launch)
+install(DIRECTORY include/ascari DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

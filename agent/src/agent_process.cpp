@@ -2,6 +2,7 @@
 
 #include "digest.hpp"
 #include "frame_codec.hpp"
+#include "mailbox.hpp"
 
 #include <boost/asio.hpp>
 
@@ -116,13 +117,19 @@ void AgentProcess::run() {
   if (welcome.seed != world_.seed) world_ = load_world_file(config_path_, LoadOverrides{welcome.seed});
 
   PluginLoader plugins(default_plugin_path(world_.directory));
+  std::vector<std::string> all_names;
+  for (const AgentConfig& a : world_.agents) all_names.push_back(a.name);
+  const AgentDirectory directory(std::move(all_names));
+  std::vector<Mailbox> mailboxes(names_.size());
+  std::vector<std::unique_ptr<MailboxPort>> ports;
   std::vector<std::unique_ptr<ControlLawHost>> laws;
   std::vector<std::size_t> state_counts;
   wire::StepCommands commands;
   for (std::size_t k = 0; k < names_.size(); ++k) {
     const auto a = std::find_if(world_.agents.begin(), world_.agents.end(), [&](const AgentConfig& c) { return c.name == names_[k]; });
     state_counts.push_back(world_.behaviors[a->behavior].states.size());
-    laws.push_back(a->controller.empty() ? nullptr : std::make_unique<ControlLawHost>(world_, *a, plugins));
+    ports.push_back(std::make_unique<MailboxPort>(directory, welcome.agent_ids[k], mailboxes[k]));
+    laws.push_back(a->controller.empty() ? nullptr : std::make_unique<ControlLawHost>(world_, *a, plugins, *ports[k]));
     commands.agents.push_back({welcome.agent_ids[k], std::vector<double>(world_.behaviors[a->behavior].commands.size(), 0.0)});
   }
   const std::uint32_t sender = welcome.agent_ids.front();
@@ -162,7 +169,11 @@ void AgentProcess::run() {
       for (std::size_t k = 0; k < laws.size(); ++k) {
         if (states.agents[k].agent != commands.agents[k].agent || states.agents[k].state.size() != state_counts[k])
           throw AgentLinkError("the server broke the protocol: a state of the wrong agent or size");
+        mailboxes[k].inbox.swap(states.agents[k].inbox);
+        ports[k]->accept();
         if (laws[k]) laws[k]->control(states.time, h.step, states.agents[k].state, commands.agents[k].command);
+        commands.agents[k].outbox.swap(mailboxes[k].outbox);
+        mailboxes[k].outbox.clear();
       }
     } catch (const ControlLawError& e) {
       tell_failure(e);

@@ -4,8 +4,8 @@
 
 namespace ascari {
 
-ControlLawHost::ControlLawHost(const WorldConfig& world, const AgentConfig& agent, PluginLoader& plugins)
-    : world_(&world), agent_(&agent), behavior_(&world.behaviors[agent.behavior]), step_(*this) {
+ControlLawHost::ControlLawHost(const WorldConfig& world, const AgentConfig& agent, PluginLoader& plugins, MessagePort& port)
+    : world_(&world), agent_(&agent), behavior_(&world.behaviors[agent.behavior]), port_(&port), step_(*this) {
   try {
     law_ = plugins.create<ControlLaw>(agent.controller);
   } catch (const PluginError& e) {

@@ -29,8 +29,9 @@ private:
 
 class ControlLawHost final : public AgentSetup {
 public:
-  // Loads the agent's CONTROLLER (throws ConfigError at its place in the config when it cannot).
-  ControlLawHost(const WorldConfig& world, const AgentConfig& agent, PluginLoader& plugins);
+  // Loads the agent's CONTROLLER (throws ConfigError at its place in the config when it
+  // cannot). The law's transceivers use `port`.
+  ControlLawHost(const WorldConfig& world, const AgentConfig& agent, PluginLoader& plugins, MessagePort& port);
 
   void init();
   void control(double time, std::uint64_t step, std::span<const double> state, std::span<double> command);
@@ -46,6 +47,7 @@ public:
   const Parameters& world() const override { return world_->world; }
   double control_period() const override { return world_->control_period(); }
   std::uint64_t seed() const override { return agent_->seed; }
+  MessagePort& messages() override { return *port_; }
 
 private:
   template <class Call>
@@ -54,6 +56,7 @@ private:
   const WorldConfig* world_;
   const AgentConfig* agent_;
   const BehaviorConfig* behavior_;
+  MessagePort* port_;
   PluginObject<ControlLaw> law_;
   ControlStep step_;
   bool destroyed_ = false;

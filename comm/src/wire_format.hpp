@@ -131,12 +131,51 @@ struct Refusal {
   template <class Archive> void serialize(Archive& a) { text(a, reason); }
 };
 
+// A message an agent sent during a control step.
+struct Outgoing {
+  std::string topic;
+  std::uint64_t type_hash = 0;
+  std::string type_name;
+  bool broadcast = true;
+  std::vector<std::uint32_t> to;  // agent ids, when not a broadcast
+  std::vector<std::uint8_t> bytes;
+  template <class Archive> void serialize(Archive& a) {
+    text(a, topic);
+    a(type_hash);
+    text(a, type_name);
+    a(broadcast);
+    list(a, to);
+    list(a, bytes);
+  }
+};
+
+// A message handed to an agent at a control step.
+struct Delivery {
+  std::uint32_t sender = 0;
+  std::string topic;
+  std::uint64_t type_hash = 0;
+  std::string type_name;
+  double sent_at = 0;
+  double delivered_at = 0;
+  std::vector<std::uint8_t> bytes;
+  template <class Archive> void serialize(Archive& a) {
+    a(sender);
+    text(a, topic);
+    a(type_hash);
+    text(a, type_name);
+    a(sent_at, delivered_at);
+    list(a, bytes);
+  }
+};
+
 struct AgentState {
   std::uint32_t agent = 0;
   std::vector<double> state;
+  std::vector<Delivery> inbox;
   template <class Archive> void serialize(Archive& a) {
     a(agent);
     list(a, state);
+    list(a, inbox);
   }
 };
 
@@ -152,9 +191,11 @@ struct StepState {
 struct AgentCommand {
   std::uint32_t agent = 0;
   std::vector<double> command;
+  std::vector<Outgoing> outbox;
   template <class Archive> void serialize(Archive& a) {
     a(agent);
     list(a, command);
+    list(a, outbox);
   }
 };
 

@@ -22,6 +22,8 @@ class ConfigError : public std::runtime_error {
 public:
   ConfigError(const SourceLocation& where, const std::string& message)
       : std::runtime_error(where.str() + ": " + message), where_(where) {}
+  // A message that already starts with its place (e.g. a ParameterError's "file:line:column: ...").
+  explicit ConfigError(const std::string& located_message) : std::runtime_error(located_message) {}
   const SourceLocation& where() const { return where_; }
 
 private:

@@ -49,6 +49,14 @@ struct AgentConfig {
   SourceLocation where;
 };
 
+// One stage of the COMMUNICATION chain: a channel plugin and its parameters.
+struct ChannelStageConfig {
+  std::string plugin;
+  SourceLocation where;  // of the plugin name
+  Parameters parameters;
+  std::vector<std::pair<std::string, SourceLocation>> keys;  // each parameter key and where it is
+};
+
 struct WorldConfig {
   std::string file;                 // as named by the user, for messages
   std::filesystem::path directory;  // the config's folder, first in the plugin search path
@@ -63,6 +71,7 @@ struct WorldConfig {
   Parameters world;                 // every world variable
   std::vector<BehaviorConfig> behaviors;
   std::vector<AgentConfig> agents;
+  std::vector<ChannelStageConfig> communication;  // empty: ideal delivery
   std::vector<std::string> warnings;  // "file:line:column: warning: ..."
 
   double control_period() const { return static_cast<double>(control_every) * time_step; }

@@ -22,7 +22,7 @@ namespace {
 
 const std::vector<std::string> world_keys = {"BEHAVIORS", "DYNAMIC_MAP",   "AGENTS",        "TIME_STEP", "INTEGRATOR",
                                              "SEED",      "DURATION",      "CONTROL_PERIOD", "RECORD_PERIOD",
-                                             "PROCESS",   "ON_AGENT_FAILURE"};
+                                             "PROCESS",   "ON_AGENT_FAILURE", "COMMUNICATION"};
 const std::vector<std::string> behavior_keys = {"name", "states", "control_commands", "DYNAMIC_MAP", "dynamics"};
 const std::vector<std::string> agent_keys = {"agent",     "BEHAVIOR",   "INITIAL", "COMMUNICATION_AREA",
                                              "SIMULATED", "CONTROLLER", "COUNT",   "PROCESS"};
@@ -67,6 +67,7 @@ public:
     read_settings(fields);
     read_behaviors(fields);
     read_agents(fields);
+    read_communication(fields);
     return std::move(world_);
   }
 
@@ -621,6 +622,32 @@ private:
   }
 
   // ---- agents -----------------------------------------------------------------------------
+  // COMMUNICATION: a list of stages, each `plugin: NAME` and that plugin's parameters.
+  void read_communication(const std::vector<Field>& fields) {
+    const Field* f = find(fields, "COMMUNICATION");
+    if (!f) return;
+    if (!f->value.IsSequence())
+      fail(f->value, "COMMUNICATION: expected a list of channel stages (- plugin: NAME, then its parameters), got " + kind_of(f->value));
+    for (const YAML::Node& item : f->value) {
+      if (!item.IsMap()) fail(item, "COMMUNICATION: expected a stage (plugin: NAME and its parameters), got " + kind_of(item));
+      const std::vector<Field> sf = fields_of(item);
+      const Field* plugin = find(sf, "plugin");
+      if (!plugin) fail(item, "COMMUNICATION: a stage without 'plugin' (the channel plugin's name)" + misspelt(sf, "plugin"));
+      ChannelStageConfig stage;
+      stage.plugin = scalar(plugin->value, "plugin");
+      if (stage.plugin.empty()) fail(plugin->value, "plugin: expected a channel plugin name or a path to a .so, got an empty text");
+      stage.where = text_at(plugin->value);
+      Value::Map parameters;
+      for (const Field& p : sf) {
+        if (p.key == "plugin") continue;
+        stage.keys.emplace_back(p.key, at(p.key_node));
+        parameters.push_back({p.key, to_value(p.value, world_.constants, nullptr)});
+      }
+      stage.parameters = Parameters(Value(std::move(parameters), at(item).str()), "channel '" + stage.plugin + "'");
+      world_.communication.push_back(std::move(stage));
+    }
+  }
+
   void read_agents(const std::vector<Field>& fields) {
     const YAML::Node list = find(fields, "AGENTS")->value;
     if (!list.IsSequence())

@@ -125,6 +125,10 @@ private:
       if (c.agent != agents_[k] || c.command.size() != info.command_count)
         throw wire::ProtocolError("commands for agent id " + std::to_string(c.agent) + " with " + std::to_string(c.command.size()) +
                                   " values, expected agent " + info.name + " with " + std::to_string(info.command_count));
+      for (const wire::Outgoing& m : c.outbox)
+        for (std::uint32_t to : m.to)
+          if (to >= server_.database_->size())
+            throw wire::ProtocolError("a message from " + info.name + " to agent id " + std::to_string(to) + ", which does not exist");
     }
     replied_ = true;
     --server_.replies_missing_;
@@ -258,15 +262,19 @@ void AgentServer::wait_for_agents() {
 
 void AgentServer::poll() { io_.poll(); }
 
-void AgentServer::send_states(const StateDatabase& database) {
+void AgentServer::send_states(const StateDatabase& database, std::vector<Mailbox>& mailboxes) {
   awaited_step_ = database.step();
   replies_missing_ = 0;
   for (const auto& session : agent_sessions_) {
     if (!session->open()) continue;
     session->state_out_.time = database.time();
     for (std::size_t k = 0; k < session->agents_.size(); ++k) {
-      const std::span<const double> x = database.state(session->agents_[k]);
-      std::copy(x.begin(), x.end(), session->state_out_.agents[k].state.begin());
+      const std::size_t i = session->agents_[k];
+      wire::AgentState& out = session->state_out_.agents[k];
+      const std::span<const double> x = database.state(i);
+      std::copy(x.begin(), x.end(), out.state.begin());
+      out.inbox.swap(mailboxes[i].inbox);
+      mailboxes[i].inbox.clear();
     }
     session->replied_ = false;
     ++replies_missing_;
@@ -274,7 +282,7 @@ void AgentServer::send_states(const StateDatabase& database) {
   }
 }
 
-void AgentServer::receive_commands(StateDatabase& database) {
+void AgentServer::receive_commands(StateDatabase& database, std::vector<Mailbox>& mailboxes) {
   const auto deadline = Clock::now() + options_.step_timeout;
   while (replies_missing_ > 0 && !failure_) {
     if (io_.run_one_until(deadline) == 0 && Clock::now() >= deadline) {
@@ -287,8 +295,11 @@ void AgentServer::receive_commands(StateDatabase& database) {
   for (const auto& session : agent_sessions_) {
     if (!session->open()) continue;
     for (std::size_t k = 0; k < session->agents_.size(); ++k) {
-      const std::vector<double>& u = session->commands_in_.agents[k].command;
-      std::copy(u.begin(), u.end(), database.command(session->agents_[k]).begin());
+      wire::AgentCommand& in = session->commands_in_.agents[k];
+      const std::size_t i = session->agents_[k];
+      std::copy(in.command.begin(), in.command.end(), database.command(i).begin());
+      mailboxes[i].outbox.swap(in.outbox);
+      in.outbox.clear();
     }
   }
   std::vector<std::size_t> lost;

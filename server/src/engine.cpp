@@ -12,15 +12,25 @@ unsigned choose_thread_count(unsigned requested, std::size_t agents) {
   return static_cast<unsigned>(std::clamp<std::size_t>(agents / 256, 1, cores));
 }
 
+namespace {
+std::vector<std::string> agent_names(const WorldConfig& world) {
+  std::vector<std::string> names;
+  for (const AgentConfig& a : world.agents) names.push_back(a.name);
+  return names;
+}
+}  // namespace
+
 Engine::Engine(const WorldConfig& world, PluginLoader& plugins, unsigned threads, std::vector<bool> remote)
-    : world_(&world), database_(world), pool_(choose_thread_count(threads, world.agents.size())) {
+    : world_(&world), database_(world), directory_(agent_names(world)), mailboxes_(world.agents.size()),
+      router_(world, database_, ChannelChain(world, plugins)), pool_(choose_thread_count(threads, world.agents.size())) {
   remote.resize(world.agents.size(), false);
   for (const BehaviorConfig& b : world.behaviors) models_.push_back(std::make_shared<const BehaviorModel>(b, world, plugins));
   for (std::size_t i = 0; i < world.agents.size(); ++i) {
     const AgentConfig& a = world.agents[i];
     dynamics_.push_back(std::make_unique<IntegratedDynamics>(a.behavior, world.integrator));
     const bool local_law = !a.controller.empty() && !remote[i];
-    control_laws_.push_back(local_law ? std::make_unique<ControlLawHost>(world, a, plugins) : nullptr);
+    ports_.push_back(local_law ? std::make_unique<MailboxPort>(directory_, static_cast<std::uint32_t>(i), mailboxes_[i]) : nullptr);
+    control_laws_.push_back(local_law ? std::make_unique<ControlLawHost>(world, a, plugins, *ports_[i]) : nullptr);
   }
   for (unsigned w = 0; w < pool_.size(); ++w) workspaces_.emplace_back(models_);
   for (auto& law : control_laws_)
@@ -43,8 +53,11 @@ void Engine::finish() {
 }
 
 void Engine::control(std::size_t begin, std::size_t end, double t, std::uint64_t k) {
-  for (std::size_t i = begin; i < end; ++i)
-    if (control_laws_[i] && !database_.frozen(i)) control_laws_[i]->control(t, k, database_.state(i), database_.command(i));
+  for (std::size_t i = begin; i < end; ++i) {
+    if (!control_laws_[i] || database_.frozen(i)) continue;
+    ports_[i]->accept();
+    control_laws_[i]->control(t, k, database_.state(i), database_.command(i));
+  }
 }
 
 void Engine::integrate(unsigned worker, std::size_t begin, std::size_t end, double t) {
@@ -66,6 +79,7 @@ void Engine::step() {
   const std::uint64_t k = database_.step();
   const double t = database_.time();
   const bool control_due = k % world_->control_every == 0;
+  if (control_due) router_.deliver(mailboxes_, k, t);
   if (!remote_ || !remote_->active()) {
     if (remote_ && (k & 255) == 0) remote_->poll();
     // Agents are independent within a step: control and integrate each in one pass.
@@ -75,21 +89,22 @@ void Engine::step() {
     });
   } else if (control_due) {
     // Agent processes compute while the local control laws run.
-    remote_->send_states(database_);
+    remote_->send_states(database_, mailboxes_);
     for_all_agents([&](unsigned, std::size_t begin, std::size_t end) { control(begin, end, t, k); });
-    remote_->receive_commands(database_);
+    remote_->receive_commands(database_, mailboxes_);
     for_all_agents([&](unsigned worker, std::size_t begin, std::size_t end) { integrate(worker, begin, end, t); });
   } else {
     if ((k & 255) == 0) remote_->poll();
     for_all_agents([&](unsigned worker, std::size_t begin, std::size_t end) { integrate(worker, begin, end, t); });
   }
-  // Communication phases (channel filter update, message forwarding) join here with the
-  // communication facility.
+  // The paper's Figure 3: after integration, update the communication filter and forward.
+  if (control_due) router_.route(mailboxes_, database_, k, t);
   database_.set_clock(k + 1, static_cast<double>(k + 1) * world_->time_step);
 }
 
 void Engine::reset() {
   database_.reset(*world_);
+  for (Mailbox& m : mailboxes_) m = Mailbox{};
   for (auto& law : control_laws_)
     if (law) law->reset();
 }

@@ -7,6 +7,8 @@
 
 #include "control_law_host.hpp"
 #include "integration.hpp"
+#include "mailbox.hpp"
+#include "message_router.hpp"
 #include "remote_agents.hpp"
 #include "state_database.hpp"
 #include "worker_pool.hpp"
@@ -39,6 +41,8 @@ public:
   void finish();
 
   const StateDatabase& database() const { return database_; }
+  const MessageStats& message_stats() const { return router_.stats(); }
+  const AgentDirectory& directory() const { return directory_; }
   const WorldConfig& world() const { return *world_; }
   unsigned threads() const { return pool_.size(); }
 
@@ -50,6 +54,10 @@ private:
 
   const WorldConfig* world_;
   StateDatabase database_;
+  AgentDirectory directory_;
+  std::vector<Mailbox> mailboxes_;
+  std::vector<std::unique_ptr<MailboxPort>> ports_;
+  MessageRouter router_;
   std::vector<std::shared_ptr<const BehaviorModel>> models_;
   std::vector<std::unique_ptr<DynamicsModule>> dynamics_;
   std::vector<std::unique_ptr<ControlLawHost>> control_laws_;  // null for agents without CONTROLLER

@@ -2,7 +2,10 @@
 // the states of a control step and takes their commands back before integrating.
 #pragma once
 
+#include "mailbox.hpp"
 #include "state_database.hpp"
+
+#include <vector>
 
 namespace ascari {
 
@@ -11,8 +14,10 @@ public:
   virtual ~RemoteAgents() = default;
   // False when no agent runs elsewhere: the engine then only polls.
   virtual bool active() const = 0;
-  virtual void send_states(const StateDatabase& database) = 0;
-  virtual void receive_commands(StateDatabase& database) = 0;
+  // The states of a control step and, for each remote agent, its mailbox's inbox.
+  virtual void send_states(const StateDatabase& database, std::vector<Mailbox>& mailboxes) = 0;
+  // Their commands, and what they sent into their mailboxes' outboxes.
+  virtual void receive_commands(StateDatabase& database, std::vector<Mailbox>& mailboxes) = 0;
   // Serve the network between control steps without blocking.
   virtual void poll() = 0;
 };

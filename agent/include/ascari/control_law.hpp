@@ -4,6 +4,7 @@
 // binary runs inside the server, in its own agent process, and on a real robot.
 #pragma once
 
+#include <ascari/message_port.hpp>
 #include <ascari/plugin.hpp>
 #include <ascari/value.hpp>
 
@@ -50,6 +51,8 @@ public:
   virtual double control_period() const = 0;
   // A seed of this agent's own, derived from the world SEED, for the law's random draws.
   virtual std::uint64_t seed() const = 0;
+  // Where this agent's transceivers send and receive (see ascari/transceiver.hpp).
+  virtual MessagePort& messages() = 0;
 
   // Resolve names once here, then use the ids in control() for speed.
   StateId state(std::string_view name) const { return {detail::index_of(state_names(), name, "state", this->name())}; }

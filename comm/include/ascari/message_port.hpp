@@ -1,0 +1,47 @@
+// The agent's end of the communication facility, as the host provides it. Transceivers are
+// built on it; a control law never uses it directly. The same interface is served inside the
+// server (agents as threads), in an agent process, and on a real robot (direct links), which
+// is why a control law's communication code does not change between them.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace ascari {
+
+// What a message's type is called on the wire: a stable hash of its name, and the name for
+// error messages. Two agents must use the same C++ type for the same topic.
+struct TypeTag {
+  std::uint64_t hash = 0;
+  std::string name;
+};
+
+struct IncomingMessage {
+  std::uint32_t sender = 0;      // the sender's agent id
+  std::string_view sender_name;  // valid until the next control step
+  double sent_at = 0;            // simulated time of the control step it was sent in
+  double delivered_at = 0;       // simulated time it became readable here
+  std::uint64_t type_hash = 0;
+  std::string_view type_name;
+  std::span<const std::uint8_t> bytes;  // the serialized message, valid until the next control step
+};
+
+class MessagePort {
+public:
+  virtual ~MessagePort() = default;
+  // Declares that this agent uses `topic` with messages of `type`; returns the topic's id
+  // for send() and received(). Throws std::invalid_argument if this agent already uses the
+  // topic with another type.
+  virtual std::uint32_t open_topic(std::string_view topic, const TypeTag& type) = 0;
+  // Sends serialized bytes on a topic: to every agent the channel lets hear it when `to` is
+  // empty, else to the agents named. Throws std::invalid_argument for an unknown name.
+  virtual void send(std::uint32_t topic, std::span<const std::string> to, std::span<const std::uint8_t> bytes) = 0;
+  // Messages on the topic delivered since the last call, oldest first; each is returned once.
+  // Throws std::runtime_error naming both types when a message of another type arrived.
+  virtual std::vector<IncomingMessage> take(std::uint32_t topic) = 0;
+};
+
+}  // namespace ascari

@@ -1,0 +1,180 @@
+// Typed inter-agent communication: Sender<T>, Receiver<T> and Transceiver<T> exchange any
+// cereal-serializable type (structs, STL containers, nested) on a named topic, whether a
+// simulator is there or not.
+//
+//   struct Pose { double x, y; template <class A> void serialize(A& a) { a(x, y); } };
+//
+//   void init(ascari::AgentSetup& agent) override {
+//     poses_ = std::make_unique<ascari::Transceiver<Pose>>(agent, "pose");
+//   }
+//   void control(ascari::ControlStep& step) override {
+//     for (const ascari::Message<Pose>& m : poses_->receive()) { ... m.sender, m.data ... }
+//     poses_->send(Pose{step.state(x_), step.state(y_)});          // broadcast
+//     poses_->send_to("leader", Pose{...});                         // 1-to-1
+//     poses_->send_to({"a", "b"}, Pose{...});                       // 1-to-N
+//   }
+//
+// Delivery (docs/communication.md): a message sent during control step k is readable at
+// control step k+1 at the earliest, later if a channel delays it; from one sender to one
+// receiver messages keep their order unless a channel reorders them.
+#pragma once
+
+#include <ascari/control_law.hpp>
+#include <ascari/message_port.hpp>
+
+#include <cereal/archives/binary.hpp>
+#include <cereal/types/array.hpp>
+#include <cereal/types/map.hpp>
+#include <cereal/types/optional.hpp>
+#include <cereal/types/string.hpp>
+#include <cereal/types/utility.hpp>
+#include <cereal/types/vector.hpp>
+
+#include <istream>
+#include <ostream>
+#include <streambuf>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace ascari {
+
+template <class T>
+struct Message {
+  std::string sender;
+  double sent_at = 0;
+  double delivered_at = 0;
+  T data;
+};
+
+namespace detail {
+
+template <class T>
+constexpr std::string_view type_name() {
+  // "constexpr std::string_view ascari::detail::type_name() [with T = Pose; ...]"
+  constexpr std::string_view f = __PRETTY_FUNCTION__;
+  constexpr std::size_t start = f.find("T = ") + 4;
+  constexpr std::size_t end = f.find_first_of(";]", start);
+  return f.substr(start, end - start);
+}
+
+constexpr std::uint64_t fnv1a(std::string_view s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (char c : s) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  return h;
+}
+
+class ByteSink : public std::streambuf {
+public:
+  explicit ByteSink(std::vector<std::uint8_t>& out) : out_(out) {}
+
+protected:
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    out_.insert(out_.end(), reinterpret_cast<const std::uint8_t*>(s), reinterpret_cast<const std::uint8_t*>(s) + n);
+    return n;
+  }
+  int_type overflow(int_type c) override {
+    if (c != traits_type::eof()) out_.push_back(static_cast<std::uint8_t>(c));
+    return c;
+  }
+
+private:
+  std::vector<std::uint8_t>& out_;
+};
+
+class ByteSource : public std::streambuf {
+public:
+  explicit ByteSource(std::span<const std::uint8_t> in) {
+    char* begin = const_cast<char*>(reinterpret_cast<const char*>(in.data()));
+    setg(begin, begin, begin + in.size());
+  }
+};
+
+template <class T>
+TypeTag type_tag() {
+  constexpr std::string_view name = type_name<T>();
+  return {fnv1a(name), std::string(name)};
+}
+
+template <class T>
+constexpr void check_serializable() {
+  static_assert(cereal::traits::is_output_serializable<T, cereal::BinaryOutputArchive>::value &&
+                    cereal::traits::is_input_serializable<T, cereal::BinaryInputArchive>::value,
+                "ascari::Sender<T>/Receiver<T>: T must be serializable by cereal: give it a "
+                "`template <class Archive> void serialize(Archive& a) { a(field1, field2, ...); }` member, "
+                "and include the cereal/types/<container>.hpp header of every container it holds");
+}
+
+}  // namespace detail
+
+template <class T>
+class Sender {
+public:
+  Sender(AgentSetup& agent, std::string topic) : port_(&agent.messages()), topic_(std::move(topic)) {
+    detail::check_serializable<T>();
+    id_ = port_->open_topic(topic_, detail::type_tag<T>());
+  }
+
+  // To every agent the channel lets hear this one.
+  void send(const T& message) { send_to(std::span<const std::string>(), message); }
+  void send_to(const std::string& agent, const T& message) { send_to(std::span<const std::string>(&agent, 1), message); }
+  void send_to(const std::vector<std::string>& agents, const T& message) { send_to(std::span<const std::string>(agents), message); }
+  void send_to(std::span<const std::string> agents, const T& message) {
+    buffer_.clear();
+    {
+      detail::ByteSink sink(buffer_);
+      std::ostream stream(&sink);
+      cereal::BinaryOutputArchive archive(stream);
+      archive(message);
+    }
+    port_->send(id_, agents, buffer_);
+  }
+  const std::string& topic() const { return topic_; }
+
+private:
+  MessagePort* port_;
+  std::string topic_;
+  std::uint32_t id_ = 0;
+  std::vector<std::uint8_t> buffer_;
+};
+
+template <class T>
+class Receiver {
+public:
+  Receiver(AgentSetup& agent, std::string topic) : port_(&agent.messages()), topic_(std::move(topic)) {
+    detail::check_serializable<T>();
+    id_ = port_->open_topic(topic_, detail::type_tag<T>());
+  }
+
+  // The messages delivered since the last call, oldest first.
+  std::vector<Message<T>> receive() {
+    std::vector<Message<T>> out;
+    for (const IncomingMessage& in : port_->take(id_)) {
+      Message<T>& m = out.emplace_back();
+      m.sender = std::string(in.sender_name);
+      m.sent_at = in.sent_at;
+      m.delivered_at = in.delivered_at;
+      detail::ByteSource source(in.bytes);
+      std::istream stream(&source);
+      cereal::BinaryInputArchive archive(stream);
+      archive(m.data);
+    }
+    return out;
+  }
+  const std::string& topic() const { return topic_; }
+
+private:
+  MessagePort* port_;
+  std::string topic_;
+  std::uint32_t id_ = 0;
+};
+
+// A sender and a receiver on the same topic: what an agent usually wants.
+template <class T>
+class Transceiver : public Sender<T>, public Receiver<T> {
+public:
+  Transceiver(AgentSetup& agent, std::string topic) : Sender<T>(agent, topic), Receiver<T>(agent, topic) {}
+  using Sender<T>::topic;
+};
+
+}  // namespace ascari

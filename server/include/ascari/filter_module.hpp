@@ -1,0 +1,179 @@
+// The channel-plugin API: the paper's filterModule. A channel stage models one property of
+// the inter-agent communication channel (range, loss, delay, bandwidth, ...). Stages form a
+// chain (the config's COMMUNICATION list); each sees only what the stages before it let
+// through.
+//
+// In its simplest form a stage implements updateFilter(): from all agents' states, restrict
+// who may hear whom this step. For more control it overrides receive() (once per message,
+// when the message enters the stage) and forward() (once per message and receiver that got
+// this far), which see the message's bytes, size and metadata and may drop or delay it —
+// delays reorder messages, bandwidth limits become queueing delays and drops. updateFilter()
+// sees only states. Export a stage with ASCARI_PLUGIN(Class) and a static describe().
+#pragma once
+
+#include <ascari/plugin.hpp>
+#include <ascari/value.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+namespace ascari {
+
+using AgentId = std::uint32_t;
+
+// One agent as a channel sees it.
+struct AgentView {
+  const std::string* name = nullptr;
+  std::span<const double> state;
+  const std::vector<std::string>* state_names = nullptr;
+  double x = std::numeric_limits<double>::quiet_NaN();  // the states named x and y, NaN when absent
+  double y = std::numeric_limits<double>::quiet_NaN();
+  double radius = std::numeric_limits<double>::infinity();  // COMMUNICATION_AREA circle(R)
+  const Parameters* parameters = nullptr;                   // the agent's entry in the config
+};
+
+// A read-only snapshot of the world for channels.
+struct AgentStates {
+  double time = 0;
+  std::uint64_t step = 0;
+  std::span<const AgentView> agents;
+};
+
+// Who may hear whom this step, per sender: everyone (the default) or a sorted list. A stage
+// gets the table as the stages before it left it and may only take receivers away.
+class FilterTable {
+public:
+  void reset(std::size_t agents) {
+    everyone_.assign(agents, 1);
+    receivers_.resize(agents);
+    for (auto& r : receivers_) r.clear();
+  }
+  std::size_t size() const { return everyone_.size(); }
+  bool hears_everyone(AgentId sender) const { return everyone_[sender] != 0; }
+  // The receivers of a sender that does not reach everyone, sorted.
+  std::span<const AgentId> receivers(AgentId sender) const { return receivers_[sender]; }
+  bool allows(AgentId sender, AgentId receiver) const {
+    if (everyone_[sender]) return true;
+    const std::vector<AgentId>& r = receivers_[sender];
+    return std::binary_search(r.begin(), r.end(), receiver);
+  }
+  // Restricts a sender to these receivers (intersected with what it had); `sorted` ascending.
+  void restrict_to(AgentId sender, std::span<const AgentId> sorted) {
+    std::vector<AgentId>& r = receivers_[sender];
+    if (everyone_[sender]) {
+      r.assign(sorted.begin(), sorted.end());
+      everyone_[sender] = 0;
+      return;
+    }
+    std::size_t kept = 0;
+    for (AgentId a : r)
+      if (std::binary_search(sorted.begin(), sorted.end(), a)) r[kept++] = a;
+    r.resize(kept);
+  }
+  // Keeps the receivers for which keep(receiver) is true; needs the sender restricted first.
+  template <class Keep>
+  void keep_if(AgentId sender, Keep&& keep) {
+    std::vector<AgentId>& r = receivers_[sender];
+    std::size_t kept = 0;
+    for (AgentId a : r)
+      if (keep(a)) r[kept++] = a;
+    r.resize(kept);
+  }
+
+private:
+  std::vector<std::uint8_t> everyone_;
+  std::vector<std::vector<AgentId>> receivers_;
+};
+
+// One message passing through the chain.
+struct MessageInfo {
+  std::uint64_t id = 0;  // unique within the run, in sending order
+  AgentId sender = 0;
+  bool broadcast = true;
+  std::string_view topic;
+  std::string_view type_name;
+  std::span<const std::uint8_t> bytes;  // the serialized message
+  double sent_at = 0;
+  std::uint64_t sent_step = 0;
+};
+
+// What a stage decides for a message (in receive) or a message and one receiver (in forward).
+class Verdict {
+public:
+  void drop(std::string_view reason) {
+    dropped_ = true;
+    reason_ = reason;
+  }
+  void delay(double seconds) { delay_ += seconds; }
+  bool dropped() const { return dropped_; }
+  std::string_view reason() const { return reason_; }
+  double delay() const { return delay_; }  // seconds added so far along the chain
+
+  void reset(double delay_so_far) {
+    dropped_ = false;
+    reason_ = {};
+    delay_ = delay_so_far;
+  }
+
+private:
+  bool dropped_ = false;
+  std::string_view reason_;
+  double delay_ = 0;
+};
+
+// Reproducible draws per link: the n-th draw on link (sender, receiver) depends only on the
+// stage's seed, the link and n, never on other links' traffic, the thread count or the
+// process layout. Eight bytes of state per link that was ever used.
+class LinkRandom {
+public:
+  explicit LinkRandom(std::uint64_t seed = 0) : seed_(seed) {}
+  // Uniform in [0, 1).
+  double uniform(AgentId sender, AgentId receiver) {
+    const std::uint64_t link = (static_cast<std::uint64_t>(sender) << 32) | receiver;
+    const std::uint64_t n = draws_[link]++;
+    return static_cast<double>(mix(seed_ ^ mix(link + 0x9e3779b97f4a7c15ull) ^ (n * 0xd1b54a32d192ed03ull)) >> 11) * 0x1.0p-53;
+  }
+  double uniform(AgentId sender, AgentId receiver, double a, double b) { return a + (b - a) * uniform(sender, receiver); }
+
+private:
+  static std::uint64_t mix(std::uint64_t z) {
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+  }
+  std::uint64_t seed_;
+  std::unordered_map<std::uint64_t, std::uint64_t> draws_;
+};
+
+struct ChannelSetup {
+  Parameters parameters;  // the stage's entry in COMMUNICATION, `plugin` excepted
+  std::uint64_t seed = 0;  // this stage's own, derived from the world's SEED and its place in the chain
+  double time_step = 0;
+  std::size_t agents = 0;
+};
+
+class FilterModule {
+public:
+  using PluginBase = FilterModule;
+  static constexpr PluginKind plugin_kind = PluginKind::channel;
+
+  virtual ~FilterModule() = default;
+  // Once, before the first step: read and check parameters (throw ParameterError via
+  // Value::fail for a bad one, so the error names its place in the config).
+  virtual void init(const ChannelSetup& /*setup*/) {}
+  // Before messages are routed in a step: restrict `table` from the agents' states.
+  virtual void updateFilter(const AgentStates& /*states*/, FilterTable& /*table*/) {}
+  // Once per message entering this stage.
+  virtual void receive(const MessageInfo& /*message*/, Verdict& /*verdict*/) {}
+  // Once per message and receiver reaching this stage.
+  virtual void forward(const MessageInfo& /*message*/, AgentId /*receiver*/, Verdict& /*verdict*/) {}
+};
+
+}  // namespace ascari

@@ -1,0 +1,90 @@
+// The server as the gateway of inter-agent messages: after each step it takes every agent's
+// outbox (in agent order, so the result is independent of threads and processes), updates
+// the channel chain's filter from the states, passes each message and receiver through the
+// stages, and schedules what survives; before each control step it hands out what is due.
+#pragma once
+
+#include "channel_chain.hpp"
+#include "mailbox.hpp"
+#include "state_database.hpp"
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace ascari {
+
+struct AgentMessageStats {
+  std::uint64_t sent = 0;       // send calls
+  std::uint64_t delivered = 0;  // (message, receiver) pairs delivered to this agent as sender
+  std::uint64_t dropped = 0;    // (message, receiver) pairs dropped, of this agent's messages
+  std::uint64_t received = 0;   // messages delivered to this agent
+  std::uint64_t bytes_sent = 0;
+  std::uint64_t bytes_received = 0;
+};
+
+struct StageStats {
+  std::string plugin;
+  std::uint64_t dropped = 0;
+  std::map<std::string, std::uint64_t> reasons;
+};
+
+struct MessageStats {
+  std::uint64_t sent = 0;
+  std::uint64_t delivered = 0;
+  std::uint64_t dropped = 0;
+  std::uint64_t in_flight = 0;  // scheduled, not yet due when the run ended
+  std::uint64_t bytes_sent = 0;
+  std::uint64_t bytes_delivered = 0;
+  std::vector<AgentMessageStats> agents;
+  std::vector<StageStats> stages;
+  std::map<std::uint64_t, std::uint64_t> delay_steps;  // delivery delay in steps -> deliveries
+};
+
+class MessageRouter {
+public:
+  MessageRouter(const WorldConfig& world, const StateDatabase& database, ChannelChain chain);
+
+  // After step k's control laws ran and the world was integrated: route every outbox.
+  void route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step, double sent_at);
+  // Before the control laws of step k: fill the inboxes with what is due.
+  void deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step, double time);
+
+  const MessageStats& stats() const { return stats_; }
+
+private:
+  struct Stored {
+    AgentId sender;
+    std::string topic;
+    std::uint64_t type_hash;
+    std::string type_name;
+    double sent_at;
+    std::uint64_t sent_step;
+    std::vector<std::uint8_t> bytes;
+  };
+  struct Pending {
+    AgentId receiver;
+    std::shared_ptr<const Stored> message;
+  };
+  struct Candidate {
+    AgentId receiver;
+    double delay;
+    bool alive;
+  };
+
+  void update_filters(const StateDatabase& database);
+  void route_one(wire::Outgoing& message, AgentId sender, std::uint64_t sent_step, double sent_at);
+  void drop(AgentId sender, std::size_t stage, std::string_view reason, std::uint64_t pairs = 1);
+
+  const WorldConfig* world_;
+  ChannelChain chain_;
+  std::vector<AgentView> views_;
+  std::vector<FilterTable> tables_;  // cumulative: what stages 0..k let through
+  std::map<std::uint64_t, std::vector<Pending>> pending_;  // by the step they become due
+  std::vector<Candidate> candidates_;
+  std::uint64_t next_id_ = 0;
+  MessageStats stats_;
+};
+
+}  // namespace ascari
