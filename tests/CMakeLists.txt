@@ -29,6 +29,19 @@ ascari_add_test(test_core
 ascari_add_test(test_config config/test_world_loader.cpp config/test_bad_configs.cpp)
 ascari_add_test(test_engine server/test_engine.cpp server/test_cli.cpp)
 ascari_add_test(test_wire comm/test_wire.cpp)
+ascari_add_test(test_transceiver comm/test_transceiver.cpp)
+ascari_add_test(test_messaging comm/test_messaging.cpp)
+add_dependencies(test_messaging ascari-agent)
+
+# A message type cereal cannot serialise is refused at compile time, with a readable message.
+get_target_property(ascari_api_includes ascari_plugin_api INTERFACE_INCLUDE_DIRECTORIES)
+list(TRANSFORM ascari_api_includes REPLACE "\\$<BUILD_INTERFACE:(.*)>" "\\1")
+list(FILTER ascari_api_includes EXCLUDE REGEX "INSTALL_INTERFACE")
+list(TRANSFORM ascari_api_includes PREPEND "-I")
+add_test(NAME transceiver_refuses_unserializable_types
+  COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only ${ascari_api_includes} ${CMAKE_CURRENT_SOURCE_DIR}/comm/not_serializable.cpp)
+set_tests_properties(transceiver_refuses_unserializable_types PROPERTIES
+  WILL_FAIL FALSE PASS_REGULAR_EXPRESSION "T must be serializable by cereal")
 ascari_add_test(test_agent_processes server/test_agent_processes.cpp)
 add_dependencies(test_agent_processes ascari-agent ascari-launch)
 

@@ -61,6 +61,7 @@ void MailboxPort::accept() {
 
 std::vector<IncomingMessage> MailboxPort::take(std::uint32_t topic) {
   Topic& t = topics_.at(topic);
+  t.taken.clear();
   for (wire::Delivery& d : t.unread) {
     if (d.type_hash != t.type.hash)
       throw std::runtime_error("topic '" + t.name + "': a message from '" + directory_->name(d.sender) + "' has type '" +

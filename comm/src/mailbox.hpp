@@ -49,7 +49,7 @@ private:
     std::string name;
     TypeTag type;
     std::vector<wire::Delivery> unread;
-    std::vector<wire::Delivery> taken;  // returned by the last take(), alive until the next accept()
+    std::vector<wire::Delivery> taken;  // returned by the last take(), alive until the next take() or accept()
   };
   Topic* find_topic(std::string_view name);
 

@@ -5,7 +5,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <limits>
 #include <memory>
@@ -69,13 +71,42 @@ RunSummary run_simulation(Engine& engine, const RunOptions& options, const std::
   summary.sim_time = db.time();
   summary.wall_time = seconds_since(start);
   summary.rtf = summary.wall_time > 0 ? summary.sim_time / summary.wall_time : 0;
+  summary.time_step = world.time_step;
+  summary.messages = engine.message_stats();
+  for (std::size_t i = 0; i < db.size(); ++i) summary.agent_names.push_back(db.agent(i).name);
   return summary;
 }
 
+namespace {
+// The delivery delay at quantile q (0..1), in seconds, from the histogram in steps.
+double delay_quantile(const RunSummary& s, double q) {
+  const std::uint64_t total = s.messages.delivered;
+  if (total == 0) return 0;
+  const auto rank = static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(total)));
+  std::uint64_t seen = 0;
+  for (const auto& [steps, count] : s.messages.delay_steps) {
+    seen += count;
+    if (seen >= std::max<std::uint64_t>(rank, 1)) return static_cast<double>(steps) * s.time_step;
+  }
+  return static_cast<double>(s.messages.delay_steps.rbegin()->first) * s.time_step;
+}
+}  // namespace
+
 std::string summary_text(const RunSummary& s) {
-  return fmt::format("{} agents, {} steps, {:.3f} s simulated in {:.3f} s wall ({:.1f}x real time, {} thread{}){}", s.agents,
-                     s.steps, s.sim_time, s.wall_time, s.rtf, s.threads, s.threads == 1 ? "" : "s",
-                     s.interrupted ? ", interrupted" : "");
+  std::string text = fmt::format("{} agents, {} steps, {:.3f} s simulated in {:.3f} s wall ({:.1f}x real time, {} thread{}){}",
+                                 s.agents, s.steps, s.sim_time, s.wall_time, s.rtf, s.threads, s.threads == 1 ? "" : "s",
+                                 s.interrupted ? ", interrupted" : "");
+  const MessageStats& m = s.messages;
+  if (m.sent == 0) return text;
+  text += fmt::format("\nmessages: {} sent, {} deliveries, {} dropped, {} in flight; delay median {:.3f} s, 99% {:.3f} s", m.sent,
+                      m.delivered, m.dropped, m.in_flight, delay_quantile(s, 0.5), delay_quantile(s, 0.99));
+  for (const StageStats& stage : m.stages)
+    if (stage.dropped > 0) {
+      std::string reasons;
+      for (const auto& [reason, count] : stage.reasons) reasons += fmt::format("{}{} {}", reasons.empty() ? "" : ", ", count, reason);
+      text += fmt::format("\n  {} dropped {} ({})", stage.plugin, stage.dropped, reasons);
+    }
+  return text;
 }
 
 void write_stats_json(const std::filesystem::path& file, const RunSummary& s) {
@@ -88,6 +119,38 @@ void write_stats_json(const std::filesystem::path& file, const RunSummary& s) {
   j["threads"] = s.threads;
   j["interrupted"] = s.interrupted;
   j["failure"] = s.failure.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(s.failure);
+  const MessageStats& m = s.messages;
+  j["messages_sent"] = m.sent;
+  j["messages_delivered"] = m.delivered;
+  j["messages_dropped"] = m.dropped;
+  j["messages_in_flight"] = m.in_flight;
+  j["bytes_sent"] = m.bytes_sent;
+  j["bytes_delivered"] = m.bytes_delivered;
+  nlohmann::ordered_json delay;
+  double sum = 0;
+  for (const auto& [steps, count] : m.delay_steps) sum += static_cast<double>(steps * count) * s.time_step;
+  delay["mean"] = m.delivered ? sum / static_cast<double>(m.delivered) : 0.0;
+  delay["min"] = m.delay_steps.empty() ? 0.0 : static_cast<double>(m.delay_steps.begin()->first) * s.time_step;
+  delay["p50"] = delay_quantile(s, 0.5);
+  delay["p90"] = delay_quantile(s, 0.9);
+  delay["p99"] = delay_quantile(s, 0.99);
+  delay["max"] = m.delay_steps.empty() ? 0.0 : static_cast<double>(m.delay_steps.rbegin()->first) * s.time_step;
+  j["message_delay"] = delay;
+  nlohmann::ordered_json stages = nlohmann::ordered_json::array();
+  for (const StageStats& stage : m.stages) stages.push_back({{"plugin", stage.plugin}, {"dropped", stage.dropped}, {"reasons", stage.reasons}});
+  j["channel_stages"] = stages;
+  nlohmann::ordered_json agents = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < m.agents.size() && m.sent > 0; ++i) {
+    const AgentMessageStats& a = m.agents[i];
+    agents.push_back({{"agent", s.agent_names[i]},
+                      {"sent", a.sent},
+                      {"delivered", a.delivered},
+                      {"dropped", a.dropped},
+                      {"received", a.received},
+                      {"bytes_sent", a.bytes_sent},
+                      {"bytes_received", a.bytes_received}});
+  }
+  j["agent_messages"] = agents;
   std::ofstream out(file);
   out << j.dump(2) << "\n";
   if (!out) throw std::runtime_error("cannot write the stats file " + file.string());

@@ -29,6 +29,9 @@ struct RunSummary {
   unsigned threads = 1;
   bool interrupted = false;
   std::string failure;  // empty when the run ended normally
+  double time_step = 0;
+  MessageStats messages;
+  std::vector<std::string> agent_names;
 };
 
 RunSummary run_simulation(Engine& engine, const RunOptions& options, const std::atomic<bool>& stop_requested,

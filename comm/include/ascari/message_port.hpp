@@ -21,12 +21,12 @@ struct TypeTag {
 
 struct IncomingMessage {
   std::uint32_t sender = 0;      // the sender's agent id
-  std::string_view sender_name;  // valid until the next control step
+  std::string_view sender_name;
   double sent_at = 0;            // simulated time of the control step it was sent in
   double delivered_at = 0;       // simulated time it became readable here
   std::uint64_t type_hash = 0;
   std::string_view type_name;
-  std::span<const std::uint8_t> bytes;  // the serialized message, valid until the next control step
+  std::span<const std::uint8_t> bytes;  // the serialized message
 };
 
 class MessagePort {
@@ -40,6 +40,7 @@ public:
   // empty, else to the agents named. Throws std::invalid_argument for an unknown name.
   virtual void send(std::uint32_t topic, std::span<const std::string> to, std::span<const std::uint8_t> bytes) = 0;
   // Messages on the topic delivered since the last call, oldest first; each is returned once.
+  // What they point to stays valid until the next take() of the topic or the next step.
   // Throws std::runtime_error naming both types when a message of another type arrived.
   virtual std::vector<IncomingMessage> take(std::uint32_t topic) = 0;
 };

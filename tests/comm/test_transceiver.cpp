@@ -1,0 +1,185 @@
+// Typed transceivers over real mailboxes: round trips of many types, topic isolation,
+// 1-to-1 / 1-to-N / broadcast addressing, and refusing a message of another type.
+#include "mailbox.hpp"
+
+#include <ascari/transceiver.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cereal/types/array.hpp>
+#include <cereal/types/map.hpp>
+#include <cereal/types/optional.hpp>
+#include <cereal/types/string.hpp>
+#include <cereal/types/tuple.hpp>
+#include <cereal/types/vector.hpp>
+
+#include <optional>
+#include <tuple>
+
+using namespace ascari;
+
+namespace {
+
+struct Pose {
+  double x = 0, y = 0, theta = 0;
+  template <class A> void serialize(A& a) { a(x, y, theta); }
+  bool operator==(const Pose&) const = default;
+};
+
+struct Plan {
+  std::string owner;
+  std::vector<Pose> waypoints;
+  std::map<std::string, std::vector<int>> locks;
+  std::optional<double> deadline;
+  std::array<std::uint8_t, 3> flags{};
+  std::tuple<int, std::string> tag;
+  template <class A> void serialize(A& a) { a(owner, waypoints, locks, deadline, flags, tag); }
+  bool operator==(const Plan&) const = default;
+};
+
+// A real agent's setup for transceivers: only messages() matters here.
+class Agent final : public AgentSetup {
+public:
+  Agent(const AgentDirectory& directory, std::uint32_t id) : id_(id), port_(directory, id, mailbox_), name_(directory.name(id)) {}
+  const std::string& name() const override { return name_; }
+  const std::string& behavior() const override { return empty_; }
+  const std::vector<std::string>& state_names() const override { return none_; }
+  const std::vector<std::string>& command_names() const override { return none_; }
+  const Parameters& parameters() const override { return parameters_; }
+  const Parameters& world() const override { return parameters_; }
+  double control_period() const override { return 0.01; }
+  std::uint64_t seed() const override { return 0; }
+  MessagePort& messages() override { return port_; }
+
+  std::uint32_t id_;
+  Mailbox mailbox_;
+  MailboxPort port_;
+
+private:
+  std::string name_, empty_;
+  std::vector<std::string> none_;
+  Parameters parameters_;
+};
+
+// An ideal channel by hand: every outbox message reaches its addressees (broadcast: all but
+// the sender), as the router would with no COMMUNICATION stages.
+void exchange(std::vector<Agent*> agents, double now) {
+  for (Agent* from : agents) {
+    for (wire::Outgoing& m : from->mailbox_.outbox)
+      for (Agent* to : agents) {
+        const bool addressed = m.broadcast ? to != from : std::find(m.to.begin(), m.to.end(), to->id_) != m.to.end();
+        if (addressed) to->mailbox_.inbox.push_back({from->id_, m.topic, m.type_hash, m.type_name, now - 0.01, now, m.bytes});
+      }
+    from->mailbox_.outbox.clear();
+  }
+  for (Agent* a : agents) a->port_.accept();
+}
+
+class Transceivers : public ::testing::Test {
+protected:
+  AgentDirectory directory{{"a", "b", "c"}};
+  Agent a{directory, 0}, b{directory, 1}, c{directory, 2};
+};
+
+}  // namespace
+
+TEST_F(Transceivers, RoundTripNestedTypes) {
+  Sender<Plan> out(a, "plan");
+  Receiver<Plan> in(b, "plan");
+  const Plan plan{"a", {{1, 2, 3}, {4, 5, 6}}, {{"n1", {1, 2}}, {"n2", {}}}, 12.5, {1, 2, 3}, {7, "seven"}};
+  out.send(plan);
+  exchange({&a, &b, &c}, 1.0);
+  const auto got = in.receive();
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].data, plan);
+  EXPECT_EQ(got[0].sender, "a");
+  EXPECT_DOUBLE_EQ(got[0].delivered_at, 1.0);
+  EXPECT_TRUE(in.receive().empty()) << "each message is received once";
+}
+
+TEST_F(Transceivers, RoundTripPlainTypesAndContainers) {
+  Transceiver<std::vector<std::string>> words(a, "words");
+  Receiver<std::vector<std::string>> words_in(b, "words");
+  Transceiver<double> number(a, "number");
+  Receiver<double> number_in(c, "number");
+  words.send({"hello", "", "world"});
+  number.send(2.75);
+  exchange({&a, &b, &c}, 0.5);
+  EXPECT_EQ(words_in.receive().at(0).data, (std::vector<std::string>{"hello", "", "world"}));
+  EXPECT_EQ(number_in.receive().at(0).data, 2.75);
+}
+
+TEST_F(Transceivers, TopicsAreIsolated) {
+  Sender<Pose> pose(a, "pose");
+  Sender<Pose> other(a, "other");
+  Receiver<Pose> in(b, "pose");
+  pose.send({1, 1, 1});
+  other.send({2, 2, 2});
+  exchange({&a, &b, &c}, 0.1);
+  const auto got = in.receive();
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].data, (Pose{1, 1, 1}));
+}
+
+TEST_F(Transceivers, OneToOneOneToNAndBroadcast) {
+  Sender<int> out(a, "n");
+  Receiver<int> at_a(a, "n"), at_b(b, "n"), at_c(c, "n");
+  out.send_to("b", 1);
+  out.send_to(std::vector<std::string>{"b", "c"}, 2);
+  out.send(3);
+  exchange({&a, &b, &c}, 0.1);
+  auto values = [](const std::vector<Message<int>>& ms) {
+    std::vector<int> v;
+    for (const auto& m : ms) v.push_back(m.data);
+    return v;
+  };
+  EXPECT_EQ(values(at_a.receive()), (std::vector<int>{}));
+  EXPECT_EQ(values(at_b.receive()), (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(values(at_c.receive()), (std::vector<int>{2, 3}));
+}
+
+TEST_F(Transceivers, UnreadMessagesWaitForTheNextReceive) {
+  Sender<int> out(a, "n");
+  Receiver<int> in(b, "n");
+  out.send(1);
+  exchange({&a, &b}, 0.1);
+  out.send(2);
+  exchange({&a, &b}, 0.2);
+  const auto got = in.receive();
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].data, 1);
+  EXPECT_EQ(got[1].data, 2);
+}
+
+TEST_F(Transceivers, AMessageOfAnotherTypeIsRefusedNamingBothTypes) {
+  Sender<Pose> out(a, "shared");
+  Receiver<std::vector<double>> in(b, "shared");
+  out.send({1, 2, 3});
+  exchange({&a, &b}, 0.1);
+  try {
+    in.receive();
+    FAIL() << "a Pose was read as a vector";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("topic 'shared': a message from 'a' has type '"), std::string::npos) << what;
+    EXPECT_NE(what.find("Pose"), std::string::npos) << what;
+    EXPECT_NE(what.find("but agent 'b' receives 'std::vector<double"), std::string::npos) << what;
+  }
+}
+
+TEST_F(Transceivers, OneAgentCannotUseATopicWithTwoTypes) {
+  Sender<Pose> first(a, "t");
+  EXPECT_THROW(Receiver<int>(a, "t"), std::invalid_argument);
+  EXPECT_NO_THROW(Receiver<Pose>(a, "t"));
+}
+
+TEST_F(Transceivers, SendingToAnUnknownAgentIsAnError) {
+  Sender<int> out(a, "n");
+  try {
+    out.send_to("zed", 1);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "topic 'n': no agent 'zed' to send to");
+  }
+  EXPECT_TRUE(a.mailbox_.outbox.empty());
+}
