@@ -26,8 +26,8 @@ std::uint64_t get64(const std::uint8_t* p) {
 }
 }  // namespace
 
-const detail::SpanSource*& detail::current_source() {
-  thread_local const SpanSource* source = nullptr;
+const ascari::detail::ByteSource*& detail::current_source() {
+  thread_local const ascari::detail::ByteSource* source = nullptr;
   return source;
 }
 

@@ -5,36 +5,12 @@
 
 #include <istream>
 #include <ostream>
-#include <streambuf>
 
 namespace ascari::wire {
 
-namespace detail {
-
-// Appends to a byte vector, so the vector's capacity is reused frame after frame.
-class VectorSink : public std::streambuf {
-public:
-  explicit VectorSink(std::vector<std::uint8_t>& out) : out_(out) {}
-
-protected:
-  std::streamsize xsputn(const char* s, std::streamsize n) override {
-    out_.insert(out_.end(), reinterpret_cast<const std::uint8_t*>(s), reinterpret_cast<const std::uint8_t*>(s) + n);
-    return n;
-  }
-  int_type overflow(int_type c) override {
-    if (c != traits_type::eof()) out_.push_back(static_cast<std::uint8_t>(c));
-    return c;
-  }
-
-private:
-  std::vector<std::uint8_t>& out_;
-};
-
-}  // namespace detail
-
 template <class Payload>
 void FrameEncoder::write_payload(const Payload& payload) {
-  detail::VectorSink sink(buffer_);
+  ascari::detail::ByteSink sink(buffer_);
   std::ostream stream(&sink);
   cereal::PortableBinaryOutputArchive archive(stream);
   archive(payload);
@@ -50,10 +26,10 @@ std::span<const std::uint8_t> FrameEncoder::encode(FrameType type, std::uint32_t
 
 template <class Payload>
 void decode_payload(std::span<const std::uint8_t> bytes, Payload& out) {
-  detail::SpanSource source(bytes);
+  ascari::detail::ByteSource source(bytes);
   std::istream stream(&source);
   struct CurrentSource {
-    explicit CurrentSource(const detail::SpanSource* s) { detail::current_source() = s; }
+    explicit CurrentSource(const ascari::detail::ByteSource* s) { detail::current_source() = s; }
     ~CurrentSource() { detail::current_source() = nullptr; }
   } current(&source);
   try {

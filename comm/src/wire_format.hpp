@@ -2,6 +2,8 @@
 // 24-byte little-endian header, then a cereal portable-binary payload of the frame's type.
 #pragma once
 
+#include <ascari/detail/byte_stream.hpp>
+
 #include <cereal/cereal.hpp>
 
 #include <array>
@@ -55,16 +57,8 @@ FrameHeader decode_header(std::span<const std::uint8_t, header_size> in, std::ui
 // allocated: a forged length can never make the decoder reserve gigabytes.
 
 namespace detail {
-// The bytes of the payload being decoded on this thread.
-class SpanSource : public std::streambuf {
-public:
-  explicit SpanSource(std::span<const std::uint8_t> in) {
-    char* begin = const_cast<char*>(reinterpret_cast<const char*>(in.data()));
-    setg(begin, begin, begin + in.size());
-  }
-  std::size_t left() const { return static_cast<std::size_t>(egptr() - gptr()); }
-};
-const SpanSource*& current_source();
+// The payload being decoded on this thread.
+const ascari::detail::ByteSource*& current_source();
 // Throws ProtocolError unless `count` elements of at least `min_bytes_each` fit in what is left.
 void check_length(std::uint64_t count, std::size_t min_bytes_each);
 }  // namespace detail

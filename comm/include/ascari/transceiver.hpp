@@ -20,6 +20,7 @@
 #pragma once
 
 #include <ascari/control_law.hpp>
+#include <ascari/detail/byte_stream.hpp>
 #include <ascari/message_port.hpp>
 
 #include <cereal/archives/binary.hpp>
@@ -32,7 +33,6 @@
 
 #include <istream>
 #include <ostream>
-#include <streambuf>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -63,32 +63,6 @@ constexpr std::uint64_t fnv1a(std::string_view s) {
   for (char c : s) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
   return h;
 }
-
-class ByteSink : public std::streambuf {
-public:
-  explicit ByteSink(std::vector<std::uint8_t>& out) : out_(out) {}
-
-protected:
-  std::streamsize xsputn(const char* s, std::streamsize n) override {
-    out_.insert(out_.end(), reinterpret_cast<const std::uint8_t*>(s), reinterpret_cast<const std::uint8_t*>(s) + n);
-    return n;
-  }
-  int_type overflow(int_type c) override {
-    if (c != traits_type::eof()) out_.push_back(static_cast<std::uint8_t>(c));
-    return c;
-  }
-
-private:
-  std::vector<std::uint8_t>& out_;
-};
-
-class ByteSource : public std::streambuf {
-public:
-  explicit ByteSource(std::span<const std::uint8_t> in) {
-    char* begin = const_cast<char*>(reinterpret_cast<const char*>(in.data()));
-    setg(begin, begin, begin + in.size());
-  }
-};
 
 template <class T>
 TypeTag type_tag() {
