@@ -12,3 +12,8 @@ add_executable(bench_engine bench_engine.cpp)
 target_link_libraries(bench_engine PRIVATE ascari_server fmt::fmt)
 target_compile_definitions(bench_engine PRIVATE ASCARI_PLUGIN_DIR="${ASCARI_PLUGIN_OUTPUT_DIRECTORY}")
 add_dependencies(bench_engine go_to_goal unicycle)
+
+# The raw lockstep ceiling: one server thread and K forked client processes exchanging one
+# state frame and one command frame per step over plain blocking TCP sockets (no Asio, no engine).
+add_executable(bench_lockstep_raw bench_lockstep_raw.cpp)
+target_link_libraries(bench_lockstep_raw PRIVATE ascari_comm fmt::fmt)

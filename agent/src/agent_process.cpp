@@ -1,6 +1,7 @@
 #include "agent_process.hpp"
 
 #include "digest.hpp"
+#include "frame_buffer.hpp"
 #include "frame_codec.hpp"
 #include "mailbox.hpp"
 
@@ -28,8 +29,7 @@ struct AgentProcess::Link {
   asio::io_context io;
   tcp::socket socket{io};
   wire::FrameEncoder encoder;
-  std::array<std::uint8_t, wire::header_size> header{};
-  std::vector<std::uint8_t> payload;
+  wire::FrameBuffer frames{wire::default_max_payload};
 
   template <class Payload>
   void send(wire::FrameType type, std::uint32_t sender, std::uint64_t step, const Payload& p) {
@@ -39,26 +39,26 @@ struct AgentProcess::Link {
     if (ec) lost(ec);
   }
 
-  wire::FrameHeader receive() {
-    boost::system::error_code ec;
-    asio::read(socket, asio::buffer(header), ec);
-    if (ec) lost(ec);
-    wire::FrameHeader h;
-    try {
-      h = wire::decode_header(header, wire::default_max_payload);
-    } catch (const wire::ProtocolError& e) {
-      throw AgentLinkError(std::string("the server broke the protocol: ") + e.what());
+  // The next frame, reading as much as the socket has each time.
+  wire::Frame receive() {
+    for (;;) {
+      try {
+        if (std::optional<wire::Frame> frame = frames.next()) return *frame;
+      } catch (const wire::ProtocolError& e) {
+        throw AgentLinkError(std::string("the server broke the protocol: ") + e.what());
+      }
+      const std::span<std::uint8_t> room = frames.space();
+      boost::system::error_code ec;
+      const std::size_t n = socket.read_some(asio::buffer(room.data(), room.size()), ec);
+      if (ec) lost(ec);
+      frames.filled(n);
     }
-    payload.resize(h.payload_size);
-    asio::read(socket, asio::buffer(payload), ec);
-    if (ec) lost(ec);
-    return h;
   }
 
   template <class Payload>
-  void decode(Payload& out) {
+  void decode(const wire::Frame& frame, Payload& out) {
     try {
-      wire::decode_payload(payload, out);
+      wire::decode_payload(frame.payload, out);
     } catch (const wire::ProtocolError& e) {
       throw AgentLinkError(std::string("the server broke the protocol: ") + e.what());
     }
@@ -102,16 +102,17 @@ void AgentProcess::run() {
   link.socket.set_option(tcp::no_delay(true));
 
   link.send(wire::FrameType::hello, 0, 0, wire::Hello{"agent", ASCARI_PLUGIN_ABI_VERSION, names_, digest_, options_.token});
-  const wire::FrameHeader reply = link.receive();
-  if (reply.type == wire::FrameType::refusal) {
+  const wire::Frame reply = link.receive();
+  if (reply.header.type == wire::FrameType::refusal) {
     wire::Refusal refusal;
-    link.decode(refusal);
+    link.decode(reply, refusal);
     throw AgentLinkError("the server refused this agent process: " + refusal.reason);
   }
-  if (reply.type != wire::FrameType::welcome)
-    throw AgentLinkError(std::string("the server broke the protocol: expected welcome, got ") + wire::frame_type_name(reply.type));
+  if (reply.header.type != wire::FrameType::welcome)
+    throw AgentLinkError(std::string("the server broke the protocol: expected welcome, got ") +
+                         wire::frame_type_name(reply.header.type));
   wire::Welcome welcome;
-  link.decode(welcome);
+  link.decode(reply, welcome);
   if (welcome.agent_ids.size() != names_.size()) throw AgentLinkError("the server broke the protocol: welcome for other agents");
   // The server's seed (it may come from --seed) decides rand() in the config: load it again.
   if (welcome.seed != world_.seed) world_ = load_world_file(config_path_, LoadOverrides{welcome.seed});
@@ -130,7 +131,7 @@ void AgentProcess::run() {
     state_counts.push_back(world_.behaviors[a->behavior].states.size());
     ports.push_back(std::make_unique<MailboxPort>(directory, welcome.agent_ids[k], mailboxes[k]));
     laws.push_back(a->controller.empty() ? nullptr : std::make_unique<ControlLawHost>(world_, *a, plugins, *ports[k]));
-    commands.agents.push_back({welcome.agent_ids[k], std::vector<double>(world_.behaviors[a->behavior].commands.size(), 0.0)});
+    commands.agents.push_back({welcome.agent_ids[k], std::vector<double>(world_.behaviors[a->behavior].commands.size(), 0.0), {}});
   }
   const std::uint32_t sender = welcome.agent_ids.front();
   auto tell_failure = [&](const ControlLawError& e) {
@@ -151,10 +152,11 @@ void AgentProcess::run() {
 
   wire::StepState states;
   for (;;) {
-    const wire::FrameHeader h = link.receive();
+    const wire::Frame frame = link.receive();
+    const wire::FrameHeader& h = frame.header;
     if (h.type == wire::FrameType::shutdown) {
       wire::Shutdown shutdown;
-      link.decode(shutdown);
+      link.decode(frame, shutdown);
       for (auto& law : laws)
         if (law) law->destroy();
       if (shutdown.failed) throw AgentLinkError("the run ended with an error: " + shutdown.reason);
@@ -163,7 +165,7 @@ void AgentProcess::run() {
     }
     if (h.type != wire::FrameType::step_state)
       throw AgentLinkError(std::string("the server broke the protocol: unexpected ") + wire::frame_type_name(h.type) + " frame");
-    link.decode(states);
+    link.decode(frame, states);
     if (states.agents.size() != laws.size()) throw AgentLinkError("the server broke the protocol: states for other agents");
     try {
       for (std::size_t k = 0; k < laws.size(); ++k) {

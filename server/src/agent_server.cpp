@@ -1,5 +1,7 @@
 #include "agent_server.hpp"
 
+#include "frame_buffer.hpp"
+
 #include <ascari/plugin.hpp>
 
 #include <fmt/format.h>
@@ -18,7 +20,8 @@ using Clock = std::chrono::steady_clock;
 // per direction is ever outstanding, so a send never waits for a slow reader.
 class AgentServer::Session : public std::enable_shared_from_this<Session> {
 public:
-  Session(AgentServer& server, tcp::socket socket) : server_(server), socket_(std::move(socket)), timer_(server.io_) {
+  Session(AgentServer& server, tcp::socket socket)
+      : server_(server), socket_(std::move(socket)), timer_(server.io_), frames_(server.options_.max_payload) {
     boost::system::error_code ec;
     const tcp::endpoint remote = socket_.remote_endpoint(ec);
     peer_ = ec ? std::string("unknown peer") : remote.address().to_string() + ":" + std::to_string(remote.port());
@@ -30,7 +33,7 @@ public:
     timer_.async_wait([self = shared_from_this()](const boost::system::error_code& ec) {
       if (!ec && !self->welcomed_ && self->open()) self->close("no hello within the handshake timeout");
     });
-    read_header();
+    wait_readable();
   }
 
   template <class Payload>
@@ -67,55 +70,61 @@ public:
   wire::StepCommands commands_in_;   // reused every step
 
 private:
-  void read_header() {
-    asio::async_read(socket_, asio::buffer(header_), [self = shared_from_this()](const boost::system::error_code& ec, std::size_t) {
-      if (ec) return self->close(ec == asio::error::eof ? "disconnected" : "connection lost: " + ec.message());
-      try {
-        self->header_in_ = wire::decode_header(self->header_, self->server_.options_.max_payload);
-      } catch (const wire::ProtocolError& e) {
-        return self->close(std::string("protocol error: ") + e.what());
-      }
-      self->payload_.resize(self->header_in_.payload_size);
-      self->read_payload();
+  // Waits until the socket is readable, then reads all it has in one go and handles every
+  // whole frame in it.
+  void wait_readable() {
+    socket_.async_wait(tcp::socket::wait_read, [self = shared_from_this()](const boost::system::error_code& ec) {
+      if (ec) return self->close("connection lost: " + ec.message());
+      self->drain();
     });
   }
 
-  void read_payload() {
-    asio::async_read(socket_, asio::buffer(payload_), [self = shared_from_this()](const boost::system::error_code& ec, std::size_t) {
-      if (ec) return self->close(ec == asio::error::eof ? "disconnected" : "connection lost: " + ec.message());
-      try {
-        self->dispatch();
-      } catch (const wire::ProtocolError& e) {
-        return self->close(std::string("protocol error: ") + e.what());
+  void drain() {
+    boost::system::error_code ec;
+    socket_.non_blocking(true, ec);
+    for (;;) {
+      const std::span<std::uint8_t> room = frames_.space();
+      const std::size_t n = socket_.read_some(asio::buffer(room.data(), room.size()), ec);
+      if (ec == asio::error::would_block || ec == asio::error::try_again) break;
+      if (ec) return close(ec == asio::error::eof ? "disconnected" : "connection lost: " + ec.message());
+      frames_.filled(n);
+      if (n < room.size()) break;
+    }
+    try {
+      while (const std::optional<wire::Frame> frame = frames_.next()) {
+        dispatch(*frame);
+        if (!open()) return;
       }
-      if (self->open()) self->read_header();
-    });
+    } catch (const wire::ProtocolError& e) {
+      return close(std::string("protocol error: ") + e.what());
+    }
+    wait_readable();
   }
 
-  void dispatch() {
+  void dispatch(const wire::Frame& frame) {
     using wire::FrameType;
-    const FrameType type = header_in_.type;
+    const FrameType type = frame.header.type;
     if (!welcomed_) {
       if (type != FrameType::hello)
         throw wire::ProtocolError(std::string("expected hello, got ") + wire::frame_type_name(type));
       wire::Hello hello;
-      wire::decode_payload(payload_, hello);
+      wire::decode_payload(frame.payload, hello);
       server_.on_hello(*this, hello);
       return;
     }
     if (type == FrameType::agent_failure) {
       wire::AgentFailure failure;
-      wire::decode_payload(payload_, failure);
+      wire::decode_payload(frame.payload, failure);
       if (!server_.failure_) server_.failure_ = failure.message;
       close("its control law failed");
       return;
     }
     if (type != FrameType::step_commands)
       throw wire::ProtocolError(std::string("unexpected ") + wire::frame_type_name(type) + " frame");
-    if (replied_ || header_in_.step != server_.awaited_step_)
-      throw wire::ProtocolError("commands for step " + std::to_string(header_in_.step) + " while step " +
+    if (replied_ || frame.header.step != server_.awaited_step_)
+      throw wire::ProtocolError("commands for step " + std::to_string(frame.header.step) + " while step " +
                                 std::to_string(server_.awaited_step_) + " was " + (replied_ ? "already answered" : "awaited"));
-    wire::decode_payload(payload_, commands_in_);
+    wire::decode_payload(frame.payload, commands_in_);
     if (commands_in_.agents.size() != agents_.size())
       throw wire::ProtocolError("commands for " + std::to_string(commands_in_.agents.size()) + " agents, this process hosts " +
                                 std::to_string(agents_.size()));
@@ -138,9 +147,7 @@ private:
   tcp::socket socket_;
   asio::steady_timer timer_;
   std::string peer_;
-  std::array<std::uint8_t, wire::header_size> header_{};
-  wire::FrameHeader header_in_;
-  std::vector<std::uint8_t> payload_;
+  wire::FrameBuffer frames_;
   wire::FrameEncoder encoder_;
 };
 
