@@ -1,4 +1,5 @@
 # Bundled plugins, written only against the public plugin API, as a user would write them.
-foreach(plugin controllers/go_to_goal dynamics/unicycle)
+foreach(plugin controllers/go_to_goal controllers/beacon dynamics/unicycle
+               channels/ideal channels/range channels/drop channels/delay channels/bandwidth)
   add_subdirectory(${plugin})
 endforeach()

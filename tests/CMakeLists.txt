@@ -29,6 +29,8 @@ ascari_add_test(test_core
 ascari_add_test(test_config config/test_world_loader.cpp config/test_bad_configs.cpp)
 ascari_add_test(test_engine server/test_engine.cpp server/test_cli.cpp)
 ascari_add_test(test_wire comm/test_wire.cpp)
+ascari_add_test(test_channels channels/test_channel_models.cpp channels/test_channel_runs.cpp channels/allocation_counter.cpp)
+add_dependencies(test_channels ideal range drop delay bandwidth beacon)
 ascari_add_test(test_transceiver comm/test_transceiver.cpp)
 ascari_add_test(test_messaging comm/test_messaging.cpp)
 add_dependencies(test_messaging ascari-agent)

@@ -97,9 +97,10 @@ void Engine::step() {
     if ((k & 255) == 0) remote_->poll();
     for_all_agents([&](unsigned worker, std::size_t begin, std::size_t end) { integrate(worker, begin, end, t); });
   }
-  // The paper's Figure 3: after integration, update the communication filter and forward.
-  if (control_due) router_.route(mailboxes_, database_, k, t);
   database_.set_clock(k + 1, static_cast<double>(k + 1) * world_->time_step);
+  // The paper's Figure 3: after integration, update the communication filter (from the
+  // states at k + 1, which the channels see with that time) and forward what step k sent.
+  if (control_due) router_.route(mailboxes_, database_, k, t);
 }
 
 void Engine::reset() {

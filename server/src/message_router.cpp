@@ -98,10 +98,12 @@ void MessageRouter::route_one(wire::Outgoing& out, AgentId sender, std::uint64_t
     }
   }
 
+  // Every stage sees the message enter, even when nobody is left to hear it (a sender still
+  // transmits); Verdict::delay() is always the delay accumulated so far along the chain.
   Verdict verdict;
   std::size_t alive = candidates_.size();
   double message_delay = 0;
-  for (std::size_t k = 0; k < chain_.size() && alive > 0; ++k) {
+  for (std::size_t k = 0; k < chain_.size(); ++k) {
     verdict.reset(message_delay);
     chain_.stage(k).receive(info, verdict);
     if (verdict.dropped()) {
@@ -112,14 +114,14 @@ void MessageRouter::route_one(wire::Outgoing& out, AgentId sender, std::uint64_t
     message_delay = verdict.delay();
     for (Candidate& c : candidates_) {
       if (!c.alive) continue;
-      verdict.reset(c.delay);
+      verdict.reset(message_delay + c.delay);
       chain_.stage(k).forward(info, c.receiver, verdict);
       if (verdict.dropped()) {
         c.alive = false;
         --alive;
         drop(sender, k, verdict.reason());
       } else {
-        c.delay = verdict.delay();
+        c.delay = verdict.delay() - message_delay;
       }
     }
   }

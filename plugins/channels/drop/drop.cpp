@@ -1,0 +1,64 @@
+// drop: random loss. Each (message, receiver) pair is lost independently with probability
+// `probability`; a broadcast heard by five agents makes five independent draws.
+//
+// Parameters:
+//   probability  0.1   chance, in [0, 1], that a pair is lost (reason "random loss")
+//
+// Example:
+//   COMMUNICATION:
+//   - plugin: range
+//   - plugin: drop
+//     probability: 0.25
+//
+// Reproducibility: the draws come from ascari::LinkRandom seeded with this stage's own seed
+// (derived from the world's SEED and the stage's place in the chain), one stream per link
+// (sender, receiver). The n-th message on a link is lost or not whatever the other links
+// carry, the thread count or the process layout. Change SEED for another realisation.
+#include <ascari/filter_module.hpp>
+
+#include <string>
+
+namespace {
+
+struct DropParameters {
+  double probability = 0.1;
+};
+
+class Drop : public ascari::FilterModule {
+public:
+  static ascari::PluginDescription describe() {
+    const DropParameters d;
+    return {"drop",
+            "1.0",
+            "Loses each (message, receiver) pair independently with a fixed probability, from a seeded "
+            "stream per link (reproducible for a SEED, independent of other links' traffic).",
+            {{"probability", ascari::Value::format_number(d.probability),
+              "chance in [0, 1] that a message is lost on its way to one receiver (reason \"random loss\")"}}};
+  }
+
+  void init(const ascari::ChannelSetup& setup) override {
+    if (const ascari::Value* v = setup.parameters.find("probability")) {
+      if (!v->is_number())
+        v->fail("probability: expected a number between 0 and 1, got " + (v->is_scalar() ? "'" + v->as_string() + "'" : std::string("a list or map")));
+      const double p = v->as_number();
+      if (!(p >= 0.0 && p <= 1.0)) v->fail("probability must be between 0 and 1, got " + ascari::Value::format_number(p));
+      parameters_.probability = p;
+    }
+    random_ = ascari::LinkRandom(setup.seed);
+  }
+
+  void forward(const ascari::MessageInfo& message, ascari::AgentId receiver, ascari::Verdict& verdict) override {
+    if (parameters_.probability <= 0.0) return;
+    // Always draw (also for probability 1) so that a link's stream position is simply the
+    // number of messages that reached this stage on it.
+    if (random_.uniform(message.sender, receiver) < parameters_.probability) verdict.drop("random loss");
+  }
+
+private:
+  DropParameters parameters_;
+  ascari::LinkRandom random_;
+};
+
+}  // namespace
+
+ASCARI_PLUGIN(Drop)

@@ -1,0 +1,2 @@
+ascari_add_plugin(ideal ideal.cpp)
+install(TARGETS ideal LIBRARY DESTINATION ${ASCARI_PLUGIN_SUBDIR})

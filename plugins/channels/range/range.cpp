@@ -1,0 +1,391 @@
+// range: who is close enough to hear whom, from each agent's COMMUNICATION_AREA circle(R)
+// and its states x and y. The distance d between sender and receiver is compared with their
+// radii; `area` says whose:
+//
+//   sender    (default) d <= R_sender: a transmitter's reach (the paper's "filter all the
+//             messages outside a circle centred in the robot")
+//   receiver  d <= R_receiver: a receiver's sensitivity
+//   both      d <= min(R_sender, R_receiver): both must reach
+//   either    d <= max(R_sender, R_receiver): one of them suffices
+//
+// The boundary is included (d == R is in range), so circle(0) reaches only agents at the very
+// same point. An agent without COMMUNICATION_AREA has an infinite radius: its own radius never
+// limits it (with `sender`, it reaches everyone; with `both`, only the other's radius counts).
+// An agent that has no position — its behaviour has no states x and y, or they are not
+// finite — cannot be placed, so this stage does not restrict its links at all, in either
+// direction, whatever the mode: it hears and is heard by everyone the other stages allow.
+//
+// Parameters:
+//   area  sender  whose circle decides: sender, receiver, both or either
+//
+// Example:
+//   AGENTS:
+//   - agent: r
+//     COUNT: 100
+//     COMMUNICATION_AREA: circle(10)
+//     ...
+//   COMMUNICATION:
+//   - plugin: range
+//     area: both
+//
+// Cost. updateFilter() sorts the placed agents into a uniform grid over their bounding box
+// (a counting sort, O(N + cells), rebuilt at each update into buffers it keeps: no allocation
+// once warm, and no per-agent rebuild when agents move) whose cell is the median radius, kept
+// large enough that the grid has O(N) cells. Each circle then scans only the cells it
+// overlaps, senders taken in grid order so that the scans stay in cache. With N agents at
+// constant density the update is O(N), not O(N^2): 10,000 agents with circle(10) in
+// 1 km x 1 km (about 3 neighbours each) take about 1 ms per update on a 2-core VM, against
+// about 230 ms for all pairs. `receiver`, `both` with unbounded agents, and `either` also
+// look around every receiver (the inverse lists), about twice the work.
+#include <ascari/filter_module.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace {
+
+using ascari::AgentId;
+
+enum class Area { sender, receiver, both, either };
+
+struct RangeParameters {
+  Area area = Area::sender;
+};
+
+const char* area_name(Area a) {
+  switch (a) {
+    case Area::sender: return "sender";
+    case Area::receiver: return "receiver";
+    case Area::both: return "both";
+    case Area::either: return "either";
+  }
+  return "?";
+}
+
+// d(a, b) <= r, exactly as the brute force would compute it (symmetric in a and b).
+inline bool within(double ax, double ay, double bx, double by, double r) {
+  const double dx = bx - ax, dy = by - ay;
+  return dx * dx + dy * dy <= r * r;
+}
+
+// A uniform grid over the placed agents, rebuilt by counting sort: the agents of a cell are
+// contiguous in `entries_`, in ascending id order, with their positions and radii, so that a
+// scan reads memory in order instead of visiting every agent's view.
+class Grid {
+public:
+  struct Entry {
+    double x, y, radius;
+    AgentId id;
+  };
+
+  void reserve(std::size_t agents) {
+    entries_.reserve(agents);
+    cell_of_.reserve(agents);
+    start_.reserve(8 * agents + 8);
+  }
+
+  // `placed` lists the agents with finite positions, ascending; `cell` > 0.
+  void build(std::span<const ascari::AgentView> agents, std::span<const AgentId> placed, double cell) {
+    nx_ = ny_ = 0;
+    if (placed.empty()) return;
+    double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+    for (AgentId a : placed) {
+      x0 = std::min(x0, agents[a].x);
+      x1 = std::max(x1, agents[a].x);
+      y0 = std::min(y0, agents[a].y);
+      y1 = std::max(y1, agents[a].y);
+    }
+    const double w = x1 - x0, h = y1 - y0, n = static_cast<double>(placed.size());
+    // At most about 2N cells in the box, and at most 2N + 1 along either side.
+    cell = std::max({cell, std::sqrt(w * h / (2 * n)), std::max(w, h) / (2 * n)});
+    if (!std::isfinite(cell) || !(cell > 0) || !std::isfinite(w) || !std::isfinite(h)) {
+      // All agents at one point, or coordinates so large that the box overflows: one cell.
+      cell = std::isfinite(cell) && cell > 0 ? cell : 1.0;
+      nx_ = ny_ = 1;
+    } else {
+      nx_ = static_cast<std::uint32_t>(std::min(w / cell, 2 * n)) + 1;
+      ny_ = static_cast<std::uint32_t>(std::min(h / cell, 2 * n)) + 1;
+    }
+    x0_ = x0;
+    y0_ = y0;
+    inverse_cell_ = 1.0 / cell;
+    const std::size_t cells = static_cast<std::size_t>(nx_) * ny_;
+    start_.assign(cells + 1, 0);
+    cell_of_.resize(placed.size());
+    for (std::size_t k = 0; k < placed.size(); ++k) {
+      const ascari::AgentView& v = agents[placed[k]];
+      const std::uint32_t c = index(v.y, y0_, ny_) * nx_ + index(v.x, x0_, nx_);
+      cell_of_[k] = c;
+      ++start_[c + 1];
+    }
+    for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+    entries_.resize(placed.size());
+    // Fill from each cell's start; `placed` is ascending, so each cell's ids are too. start_[c]
+    // is advanced while filling and shifted back afterwards.
+    for (std::size_t k = 0; k < placed.size(); ++k) {
+      const ascari::AgentView& v = agents[placed[k]];
+      entries_[start_[cell_of_[k]]++] = Entry{v.x, v.y, v.radius, placed[k]};
+    }
+    for (std::size_t c = cells; c > 0; --c) start_[c] = start_[c - 1];
+    start_[0] = 0;
+  }
+
+  // The placed agents, cell by cell (neighbours in space are mostly neighbours here).
+  std::span<const Entry> entries() const { return entries_; }
+
+  // Writes to `out` (room for every placed agent) the ids of the placed agents within r of
+  // (x, y) (r finite, >= 0) and, with OwnRadius, whose own radius reaches (x, y) too; returns
+  // how many. Branch-free in the scan: the hits are unpredictable, the writes are cheap.
+  template <bool OwnRadius>
+  std::size_t collect(double x, double y, double r, AgentId* out) const {
+    if (nx_ == 0) return 0;
+    // A margin far above rounding, so that no agent that `within` accepts is outside the box.
+    const double margin = 1e-9 * (std::abs(x) + std::abs(y) + r + 1.0);
+    std::uint32_t cx0, cx1, cy0, cy1;
+    if (!span(x - r - margin, x + r + margin, x0_, nx_, cx0, cx1) || !span(y - r - margin, y + r + margin, y0_, ny_, cy0, cy1)) return 0;
+    std::size_t count = 0;
+    for (std::uint32_t cy = cy0; cy <= cy1; ++cy) {
+      const std::size_t row = static_cast<std::size_t>(cy) * nx_;
+      for (std::size_t k = start_[row + cx0], end = start_[row + cx1 + 1]; k < end; ++k) {
+        const Entry& e = entries_[k];
+        bool hit = within(x, y, e.x, e.y, r);
+        if constexpr (OwnRadius) hit = hit & within(x, y, e.x, e.y, e.radius);
+        out[count] = e.id;
+        count += hit;
+      }
+    }
+    return count;
+  }
+
+private:
+  // Placing and looking up use the same monotonic map from a coordinate to a cell, so a point
+  // in [lo, hi] is in a cell between those of lo and hi.
+  std::uint32_t index(double v, double origin, std::uint32_t cells) const {
+    const double c = (v - origin) * inverse_cell_;
+    return c >= cells ? cells - 1 : static_cast<std::uint32_t>(c);
+  }
+  // The cells [c0, c1] that [lo, hi] overlaps; false when none.
+  bool span(double lo, double hi, double origin, std::uint32_t cells, std::uint32_t& c0, std::uint32_t& c1) const {
+    const double a = std::floor((lo - origin) * inverse_cell_), b = std::floor((hi - origin) * inverse_cell_);
+    if (!(b >= 0) || !(a < cells)) return false;  // also false for NaN
+    c0 = a <= 0 ? 0 : static_cast<std::uint32_t>(a);
+    c1 = b >= cells - 1 ? cells - 1 : static_cast<std::uint32_t>(b);
+    return true;
+  }
+
+  double x0_ = 0, y0_ = 0, inverse_cell_ = 1;
+  std::uint32_t nx_ = 0, ny_ = 0;
+  std::vector<std::uint32_t> start_;    // per row-major cell, where its agents begin in entries_; one extra at the end
+  std::vector<Entry> entries_;          // placed agents, by cell
+  std::vector<std::uint32_t> cell_of_;  // per entry of `placed`
+};
+
+class Range : public ascari::FilterModule {
+public:
+  static ascari::PluginDescription describe() {
+    const RangeParameters d;
+    return {"range",
+            "1.0",
+            "Lets an agent hear another only within COMMUNICATION_AREA circle(R) (distance from states x, y; "
+            "boundary included). Agents without x/y are not restricted; no COMMUNICATION_AREA means R = infinity.",
+            {{"area", area_name(d.area),
+              "whose circle decides: sender (receiver within the sender's R), receiver (sender within the "
+              "receiver's R), both (within both), either (within one of them)"}}};
+  }
+
+  void init(const ascari::ChannelSetup& setup) override {
+    if (const ascari::Value* v = setup.parameters.find("area")) {
+      const std::string text = v->is_scalar() ? v->as_string() : std::string();
+      if (text == "sender") {
+        parameters_.area = Area::sender;
+      } else if (text == "receiver") {
+        parameters_.area = Area::receiver;
+      } else if (text == "both") {
+        parameters_.area = Area::both;
+      } else if (text == "either") {
+        parameters_.area = Area::either;
+      } else {
+        v->fail("area must be sender, receiver, both or either, got " + (v->is_scalar() ? "'" + text + "'" : std::string("a list or map")));
+      }
+    }
+    reserve(setup.agents);
+  }
+
+  void updateFilter(const ascari::AgentStates& states, ascari::FilterTable& table) override {
+    const std::span<const ascari::AgentView> agents = states.agents;
+    const std::size_t n = agents.size();
+    reserve(n);
+    classify(agents);
+    if (placed_.empty()) return;  // nobody can be placed: nobody is restricted
+    const double cell = cell_size(agents);
+    if (radii_.empty()) return;  // no finite circle: nobody is restricted
+    grid_.build(agents, placed_, cell);
+    const Area area = parameters_.area;
+    const bool inverted = area == Area::receiver || area == Area::either || (area == Area::both && !unbounded_.empty());
+    if (inverted) invert(n);
+
+    // Senders in grid order rather than id order: consecutive look-ups then touch the same
+    // few cells, which keeps them in cache (in id order, each one is a cache miss).
+    for (const Grid::Entry& e : grid_.entries()) {
+      const AgentId s = e.id;
+      const bool bounded = std::isfinite(e.radius);
+      switch (area) {
+        case Area::sender:
+          if (!bounded) continue;  // reaches everyone
+          merge_into(list_, near(e, false), unplaced_);
+          break;
+        case Area::receiver:
+          merge_into(list_, heard_by(s), global_);
+          break;
+        case Area::both:
+          if (bounded) {
+            merge_into(list_, near(e, true), unplaced_);
+          } else {
+            merge_into(list_, heard_by(s), global_);
+          }
+          break;
+        case Area::either:
+          if (!bounded) continue;  // reaches everyone
+          merge_into(tmp_, near(e, false), heard_by(s));
+          merge_into(list_, tmp_, global_);
+          break;
+      }
+      if (list_.size() == n) continue;  // everyone after all
+      table.restrict_to(s, list_);
+    }
+    // Unplaced senders stay unrestricted.
+  }
+
+private:
+  void reserve(std::size_t n) {
+    if (n <= reserved_) return;
+    reserved_ = n;
+    placed_.reserve(n);
+    unplaced_.reserve(n);
+    unbounded_.reserve(n);
+    global_.reserve(n);
+    radii_.reserve(n);
+    near_.resize(n);  // a look-up's scratch: room for everyone
+    list_.reserve(n);
+    tmp_.reserve(n);
+    heard_start_.reserve(n + 1);
+    heard_.reserve(4 * n);
+    pairs_.reserve(4 * n);
+    grid_.reserve(n);
+  }
+
+  // placed_: finite x and y; unplaced_: the rest; unbounded_: placed with infinite radius;
+  // global_: unplaced_ and unbounded_ merged (those every placed sender reaches in receiver terms).
+  void classify(std::span<const ascari::AgentView> agents) {
+    placed_.clear();
+    unplaced_.clear();
+    unbounded_.clear();
+    for (AgentId a = 0; a < agents.size(); ++a) {
+      const ascari::AgentView& v = agents[a];
+      if (std::isfinite(v.x) && std::isfinite(v.y)) {
+        placed_.push_back(a);
+        if (!std::isfinite(v.radius)) unbounded_.push_back(a);
+      } else {
+        unplaced_.push_back(a);
+      }
+    }
+    merge_into(global_, unplaced_, unbounded_);
+  }
+
+  // The median finite radius of the placed agents (the grid adjusts it to its box).
+  double cell_size(std::span<const ascari::AgentView> agents) {
+    radii_.clear();
+    for (AgentId a : placed_)
+      if (std::isfinite(agents[a].radius)) radii_.push_back(agents[a].radius);
+    if (radii_.empty()) return 1.0;  // no finite circle (updateFilter then has nothing to do)
+    const auto mid = radii_.begin() + static_cast<std::ptrdiff_t>(radii_.size() / 2);
+    std::nth_element(radii_.begin(), mid, radii_.end());
+    return *mid > 0 ? *mid : 1.0;
+  }
+
+  // The placed agents within v's radius (and within their own when `both_radii`), sorted.
+  std::span<const AgentId> near(const Grid::Entry& v, bool both_radii) {
+    AgentId* out = near_.data();
+    const std::size_t count =
+        both_radii ? grid_.collect<true>(v.x, v.y, v.radius, out) : grid_.collect<false>(v.x, v.y, v.radius, out);
+    sort_short(out, count);
+    return {out, count};
+  }
+  // Sorts a look-up's few ids. Up to 8 (the usual case) they go through a local array, padded
+  // with the largest id and sorted by a branch-free network of 19 compare-exchanges: the
+  // branches of an insertion sort are unpredictable and cost more than the scan itself.
+  static void sort_short(AgentId* ids, std::size_t n) {
+    if (n <= 1) return;
+    if (n > 8) {
+      std::sort(ids, ids + n);
+      return;
+    }
+    AgentId a[8];
+    for (std::size_t k = 0; k < 8; ++k) a[k] = k < n ? ids[k] : std::numeric_limits<AgentId>::max();
+    const auto exchange = [&a](int i, int j) {
+      const AgentId x = a[i], y = a[j];
+      a[i] = x < y ? x : y;
+      a[j] = x < y ? y : x;
+    };
+    exchange(0, 2), exchange(1, 3), exchange(4, 6), exchange(5, 7);
+    exchange(0, 4), exchange(1, 5), exchange(2, 6), exchange(3, 7);
+    exchange(0, 1), exchange(2, 3), exchange(4, 5), exchange(6, 7);
+    exchange(2, 4), exchange(3, 5);
+    exchange(1, 4), exchange(3, 6);
+    exchange(1, 2), exchange(3, 4), exchange(5, 6);
+    std::copy(a, a + n, ids);
+  }
+
+  // For every placed sender s, the placed receivers with a finite radius that contains s,
+  // sorted: heard_by(s). Built by looking around each such receiver r (in grid order), a
+  // counting sort of the (s, r) pairs by s, and a sort of each (short) list.
+  void invert(std::size_t n) {
+    pairs_.clear();
+    for (const Grid::Entry& r : grid_.entries()) {
+      if (!std::isfinite(r.radius)) continue;
+      const std::size_t count = grid_.collect<false>(r.x, r.y, r.radius, near_.data());
+      for (std::size_t k = 0; k < count; ++k) pairs_.push_back({near_[k], r.id});
+    }
+    heard_start_.assign(n + 1, 0);
+    for (const Pair& p : pairs_) ++heard_start_[p.sender + 1];
+    for (std::size_t a = 0; a < n; ++a) heard_start_[a + 1] += heard_start_[a];
+    heard_.resize(pairs_.size());
+    for (const Pair& p : pairs_) heard_[heard_start_[p.sender]++] = p.receiver;
+    for (std::size_t a = n; a > 0; --a) heard_start_[a] = heard_start_[a - 1];
+    heard_start_[0] = 0;
+    for (std::size_t a = 0; a < n; ++a) sort_short(heard_.data() + heard_start_[a], heard_start_[a + 1] - heard_start_[a]);
+  }
+  std::span<const AgentId> heard_by(AgentId s) const {
+    return std::span<const AgentId>(heard_).subspan(heard_start_[s], heard_start_[s + 1] - heard_start_[s]);
+  }
+
+  // out = a ∪ b, both sorted and without repeats.
+  static void merge_into(std::vector<AgentId>& out, std::span<const AgentId> a, std::span<const AgentId> b) {
+    out.resize(a.size() + b.size());
+    out.erase(std::set_union(a.begin(), a.end(), b.begin(), b.end(), out.begin()), out.end());
+  }
+
+  struct Pair {
+    AgentId sender, receiver;
+  };
+
+  RangeParameters parameters_;
+  Grid grid_;
+  std::size_t reserved_ = 0;
+  std::vector<AgentId> placed_, unplaced_, unbounded_, global_;
+  std::vector<double> radii_;
+  std::vector<AgentId> near_;  // scratch of size n for look-ups
+  std::vector<AgentId> list_, tmp_;
+  std::vector<std::uint32_t> heard_start_;
+  std::vector<AgentId> heard_;
+  std::vector<Pair> pairs_;
+};
+
+}  // namespace
+
+ASCARI_PLUGIN(Range)

@@ -1,0 +1,173 @@
+// beacon: broadcasts its pose and a counter every `period` seconds and counts what it hears.
+// The reference control law for testing channels and for benchmarks: cheap per step, and
+// everything it needs is allocated in init().
+//
+// Parameters:
+//   period   0.1       seconds between two broadcasts (> 0); the first goes out at `offset`.
+//                      A period shorter than the control period sends once per control step.
+//   offset   0         time (s, >= 0) of the first broadcast, e.g. 'i*0.01' with COUNT to
+//                      spread a crowd's broadcasts over the steps of a period
+//   topic    "beacon"  topic of the broadcasts (BeaconMessage below)
+//   payload  0         bytes of padding added to each message (for bandwidth tests)
+//   v, w     0         constant commands v and w (the behaviour must have them when non-zero)
+//
+// Example:
+//   - agent: b
+//     COUNT: 100
+//     BEHAVIOR: unicycle
+//     CONTROLLER: beacon
+//     COMMUNICATION_AREA: circle(10)
+//     INITIAL: {x: 'i*2', y: 0, theta: 0}
+//     period: 0.1
+//
+// The message carries x, y and theta (NaN for a state the behaviour does not have) and the
+// sender's counter (0 for its first broadcast). What it hears is counted: messages, distinct
+// senders, and messages whose counter skipped a value (lost or reordered before them). When
+// the behaviour has control commands of these names, the counters are written there at every
+// control step, so that tests and records can see them: beacon_sent, beacon_heard,
+// beacon_heard_from, beacon_gaps.
+#include <ascari/transceiver.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <tuple>
+#include <unordered_map>
+#include <vector>
+
+namespace {
+
+struct BeaconMessage {
+  double x = 0, y = 0, theta = 0;
+  std::uint64_t counter = 0;
+  std::vector<std::uint8_t> padding;
+  template <class Archive>
+  void serialize(Archive& a) {
+    a(x, y, theta, counter, padding);
+  }
+};
+
+struct BeaconParameters {
+  double period = 0.1;
+  double offset = 0.0;
+  std::string topic = "beacon";
+  std::size_t payload = 0;
+  double v = 0, w = 0;
+};
+
+class Beacon : public ascari::ControlLaw {
+public:
+  static ascari::PluginDescription describe() {
+    const BeaconParameters d;
+    return {"beacon",
+            "1.0",
+            "Broadcasts its pose (x, y, theta) and a counter every `period` seconds on `topic` and counts what it "
+            "hears (into commands beacon_sent, beacon_heard, beacon_heard_from, beacon_gaps when it has them).",
+            {{"period", ascari::Value::format_number(d.period), "seconds between broadcasts (> 0)"},
+             {"offset", ascari::Value::format_number(d.offset), "time of the first broadcast (s, >= 0)"},
+             {"topic", d.topic, "topic of the broadcasts"},
+             {"payload", std::to_string(d.payload), "bytes of padding in each message"},
+             {"v", ascari::Value::format_number(d.v), "constant command v"},
+             {"w", ascari::Value::format_number(d.w), "constant command w"}}};
+  }
+
+  void init(ascari::AgentSetup& agent) override {
+    const ascari::Parameters& p = agent.parameters();
+    parameters_.period = p.get("period", parameters_.period);
+    if (!(parameters_.period > 0) || !std::isfinite(parameters_.period))
+      p.find("period")->fail("period must be a number of seconds > 0, got " + ascari::Value::format_number(parameters_.period));
+    parameters_.offset = p.get("offset", parameters_.offset);
+    if (!(parameters_.offset >= 0) || !std::isfinite(parameters_.offset))
+      p.find("offset")->fail("offset must be a number of seconds >= 0, got " + ascari::Value::format_number(parameters_.offset));
+    parameters_.topic = p.get("topic", parameters_.topic);
+    parameters_.payload = p.get("payload", parameters_.payload);
+    parameters_.v = p.get("v", parameters_.v);
+    parameters_.w = p.get("w", parameters_.w);
+
+    x_ = find(agent.state_names(), "x");
+    y_ = find(agent.state_names(), "y");
+    theta_ = find(agent.state_names(), "theta");
+    const std::vector<std::string>& commands = agent.command_names();
+    v_ = find(commands, "v");
+    w_ = find(commands, "w");
+    for (const auto& [key, value, id] : {std::tuple{"v", parameters_.v, v_}, std::tuple{"w", parameters_.w, w_}})
+      if (value != 0 && !id) {
+        std::string known;
+        for (const std::string& c : commands) known += (known.empty() ? "" : ", ") + c;
+        p.find(key)->fail(std::string(key) + " is not 0, but the behaviour '" + agent.behavior() + "' has no control command '" + key +
+                          "' (it has: " + (known.empty() ? "none" : known) + ")");
+      }
+    sent_out_ = find(commands, "beacon_sent");
+    heard_out_ = find(commands, "beacon_heard");
+    heard_from_out_ = find(commands, "beacon_heard_from");
+    gaps_out_ = find(commands, "beacon_gaps");
+
+    channel_ = std::make_unique<ascari::Transceiver<BeaconMessage>>(agent, parameters_.topic);
+    message_.padding.assign(parameters_.payload, 0xa5);
+    next_counter_.reserve(64);
+    reset();
+  }
+
+  void control(ascari::ControlStep& step) override {
+    for (const ascari::Message<BeaconMessage>& m : channel_->receive()) {
+      ++heard_;
+      auto [it, first] = next_counter_.try_emplace(m.sender, 0);
+      if (m.data.counter != it->second) ++gaps_;
+      it->second = m.data.counter + 1;
+    }
+    if (v_) step.command(ascari::CommandId{*v_}, parameters_.v);
+    if (w_) step.command(ascari::CommandId{*w_}, parameters_.w);
+
+    const double t = step.time();
+    // A tolerance well below any time step, so that k * TIME_STEP meets n * period.
+    const double tolerance = 1e-6 * parameters_.period;
+    if (t + tolerance >= next_send_) {
+      message_.x = x_ ? step.states()[*x_] : nan();
+      message_.y = y_ ? step.states()[*y_] : nan();
+      message_.theta = theta_ ? step.states()[*theta_] : nan();
+      message_.counter = sent_;
+      channel_->send(message_);
+      ++sent_;
+      // The next broadcast time after t, counted from the offset (no drift from summing).
+      next_send_ = parameters_.offset + (std::floor((t + tolerance - parameters_.offset) / parameters_.period) + 1) * parameters_.period;
+    }
+    if (sent_out_) step.command(ascari::CommandId{*sent_out_}, static_cast<double>(sent_));
+    if (heard_out_) step.command(ascari::CommandId{*heard_out_}, static_cast<double>(heard_));
+    if (heard_from_out_) step.command(ascari::CommandId{*heard_from_out_}, static_cast<double>(next_counter_.size()));
+    if (gaps_out_) step.command(ascari::CommandId{*gaps_out_}, static_cast<double>(gaps_));
+  }
+
+  void reset() override {
+    next_send_ = parameters_.offset;
+    sent_ = heard_ = gaps_ = 0;
+    next_counter_.clear();
+  }
+
+  // Nothing to report and nothing to free by hand: the counters are in the commands.
+  void destroy() override {}
+
+private:
+  static std::optional<std::size_t> find(const std::vector<std::string>& names, const char* name) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) return std::nullopt;
+    return static_cast<std::size_t>(it - names.begin());
+  }
+  static double nan() { return std::numeric_limits<double>::quiet_NaN(); }
+
+  BeaconParameters parameters_;
+  std::optional<std::size_t> x_, y_, theta_, v_, w_;
+  std::optional<std::size_t> sent_out_, heard_out_, heard_from_out_, gaps_out_;
+  std::unique_ptr<ascari::Transceiver<BeaconMessage>> channel_;
+  BeaconMessage message_;
+  double next_send_ = 0;
+  std::uint64_t sent_ = 0, heard_ = 0, gaps_ = 0;
+  std::unordered_map<std::string, std::uint64_t> next_counter_;  // per sender: the counter expected next
+};
+
+}  // namespace
+
+ASCARI_PLUGIN(Beacon)

@@ -1,0 +1,714 @@
+// The bundled channel plugins driven directly through the FilterModule interface, with
+// hand-made agent states: range against brute force, drop and delay statistics and
+// reproducibility, bandwidth throughput and queue bounds, parameter errors.
+#include "allocation_counter.hpp"
+#include "plugin_loader.hpp"
+
+#include <ascari/filter_module.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace ascari;
+
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+PluginLoader& loader() {
+  static PluginLoader plugins({ASCARI_PLUGIN_DIR});
+  return plugins;
+}
+
+// A channel stage with parameters given as (key, value) texts; values that read as numbers
+// become numbers, as the config loader makes them. Each value is "located" at w.yaml:L:7
+// with L its position in the list (from 3), so that errors can be checked for their place.
+struct Parameter {
+  std::string key;
+  std::string value;
+};
+Parameters parameters(const std::vector<Parameter>& list) {
+  Value::Map map;
+  int line = 3;
+  for (const Parameter& p : list) {
+    const std::string where = "w.yaml:" + std::to_string(line++) + ":7";
+    char* end = nullptr;
+    const double x = std::strtod(p.value.c_str(), &end);
+    if (!p.value.empty() && end && *end == '\0') {
+      map.push_back({p.key, Value(Value::Scalar{p.value, true, x, {}}, where)});
+    } else {
+      map.push_back({p.key, Value::text(p.value, where)});
+    }
+  }
+  return Parameters(Value(std::move(map), "w.yaml:2:3"), "channel");
+}
+
+PluginObject<FilterModule> stage(const std::string& name, const std::vector<Parameter>& list = {}, std::uint64_t seed = 1,
+                                 std::size_t agents = 0) {
+  PluginObject<FilterModule> s = loader().create<FilterModule>(name);
+  s->init(ChannelSetup{parameters(list), seed, 0.01, agents});
+  return s;
+}
+
+std::string init_error(const std::string& name, const std::vector<Parameter>& list) {
+  try {
+    stage(name, list);
+  } catch (const ParameterError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// ---------------------------------------------------------------------------------------
+// Worlds of agents as a channel sees them.
+
+// Views point into the vectors' buffers, which a move keeps; a copy would not.
+struct World {
+  static inline const std::vector<std::string> state_names{"x", "y", "theta"};
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> states;
+  std::vector<AgentView> views;
+
+  explicit World(std::size_t n) : names(n), states(n, std::vector<double>(3, 0.0)), views(n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      names[i] = "a" + std::to_string(i);
+      views[i].name = &names[i];
+      views[i].state_names = &state_names;
+      views[i].state = states[i];
+    }
+  }
+  World(World&&) = default;
+  World(const World&) = delete;
+  void place(std::size_t i, double x, double y, double radius) {
+    states[i][0] = x;
+    states[i][1] = y;
+    views[i].x = x;
+    views[i].y = y;
+    views[i].radius = radius;
+  }
+  AgentStates snapshot(std::uint64_t step = 0) const { return {static_cast<double>(step) * 0.01, step, views}; }
+};
+
+bool placed(const AgentView& v) { return std::isfinite(v.x) && std::isfinite(v.y); }
+
+enum class Mode { sender, receiver, both, either };
+Mode mode_of(const std::string& area) {
+  return area == "sender" ? Mode::sender : area == "receiver" ? Mode::receiver : area == "both" ? Mode::both : Mode::either;
+}
+
+// What the range stage must decide, pair by pair, straight from its documentation.
+bool in_range(Mode mode, const AgentView& s, const AgentView& r) {
+  if (!placed(s) || !placed(r)) return true;
+  const double dx = r.x - s.x, dy = r.y - s.y, d2 = dx * dx + dy * dy;
+  const bool by_sender = d2 <= s.radius * s.radius, by_receiver = d2 <= r.radius * r.radius;
+  switch (mode) {
+    case Mode::sender: return by_sender;
+    case Mode::receiver: return by_receiver;
+    case Mode::both: return by_sender && by_receiver;
+    case Mode::either: return by_sender || by_receiver;
+  }
+  return false;
+}
+
+// A random world with the awkward cases: agents on a lattice (distances exactly equal to a
+// radius, several agents at one point), radius 0, infinite radii, agents without position.
+World random_world(std::uint64_t seed, std::size_t n, double side) {
+  std::mt19937_64 random(seed);
+  std::uniform_real_distribution<double> coordinate(0.0, side), unit(0.0, 1.0);
+  const double radii[] = {0.0, 1.0, 2.5, 3.0, 5.0, 10.0, 10.0, 10.0, 17.0, inf};
+  World w(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double radius = radii[random() % std::size(radii)];
+    const double kind = unit(random);
+    if (kind < 0.04) {
+      w.place(i, nan, nan, radius);  // no position
+    } else if (kind < 0.3) {
+      w.place(i, 5.0 * std::floor(coordinate(random) / 5.0), 5.0 * std::floor(coordinate(random) / 5.0), radius);
+    } else {
+      w.place(i, coordinate(random) - side / 2, coordinate(random), radius);
+    }
+  }
+  return w;
+}
+
+// Compares a filled table with the brute force (and with what an earlier stage allowed).
+void expect_matches_brute_force(const World& w, const FilterTable& table, const std::string& area,
+                                const FilterTable* before = nullptr) {
+  const std::size_t n = w.views.size();
+  const Mode mode = mode_of(area);
+  std::size_t mismatches = 0;
+  for (AgentId s = 0; s < n; ++s) {
+    if (!table.hears_everyone(s)) {
+      const auto r = table.receivers(s);
+      EXPECT_TRUE(std::is_sorted(r.begin(), r.end()) && std::adjacent_find(r.begin(), r.end()) == r.end())
+          << "receivers of " << s << " not sorted and unique";
+    }
+    for (AgentId r = 0; r < n; ++r) {
+      if (r == s) continue;
+      const bool expected = in_range(mode, w.views[s], w.views[r]) && (!before || before->allows(s, r));
+      if (table.allows(s, r) != expected && ++mismatches <= 5)
+        ADD_FAILURE() << "area " << area << ": " << s << " -> " << r << " expected " << expected << " (sender at "
+                      << w.views[s].x << ", " << w.views[s].y << " R " << w.views[s].radius << "; receiver at " << w.views[r].x
+                      << ", " << w.views[r].y << " R " << w.views[r].radius << ")";
+    }
+  }
+  EXPECT_EQ(mismatches, 0u);
+}
+
+const char* const areas[] = {"sender", "receiver", "both", "either"};
+
+// ---------------------------------------------------------------------------------------
+// Descriptions
+
+TEST(Channels, EachBundledChannelDescribesItselfWithItsParameters) {
+  const std::vector<std::pair<std::string, std::vector<std::string>>> expected = {
+      {"ideal", {}},
+      {"range", {"area"}},
+      {"drop", {"probability"}},
+      {"delay", {"mean", "jitter"}},
+      {"bandwidth", {"sender_rate", "receiver_rate", "queue", "overhead"}}};
+  for (const auto& [name, keys] : expected) {
+    const PluginDescription d = loader().open(name, PluginKind::channel)->description();
+    EXPECT_EQ(d.name, name);
+    EXPECT_FALSE(d.description.empty());
+    std::vector<std::string> names;
+    for (const ParameterDescription& p : d.parameters) {
+      names.push_back(p.name);
+      EXPECT_FALSE(p.default_value.empty()) << name << "." << p.name << " has no default";
+      EXPECT_FALSE(p.help.empty());
+    }
+    EXPECT_EQ(names, keys) << name;
+  }
+  const PluginDescription drop = loader().open("drop", PluginKind::channel)->description();
+  EXPECT_EQ(drop.parameters[0].default_value, "0.1");
+  const PluginDescription range = loader().open("range", PluginKind::channel)->description();
+  EXPECT_EQ(range.parameters[0].default_value, "sender");
+}
+
+TEST(Channels, IdealLetsEverythingThrough) {
+  World w(5);
+  for (std::size_t i = 0; i < 5; ++i) w.place(i, 100.0 * static_cast<double>(i), 0, 1);
+  auto ideal = stage("ideal");
+  FilterTable table;
+  table.reset(5);
+  ideal->updateFilter(w.snapshot(), table);
+  for (AgentId s = 0; s < 5; ++s) EXPECT_TRUE(table.hears_everyone(s));
+  const std::vector<std::uint8_t> bytes(10, 1);
+  const MessageInfo m{0, 0, true, "t", "T", bytes, 0.0, 0};
+  Verdict v;
+  ideal->receive(m, v);
+  ideal->forward(m, 3, v);
+  EXPECT_FALSE(v.dropped());
+  EXPECT_EQ(v.delay(), 0.0);
+}
+
+// ---------------------------------------------------------------------------------------
+// range
+
+TEST(Range, HandComputedCases) {
+  // Sender 0 at the origin with R 5; 1 at distance exactly 5 (3-4-5), 2 at 5.000001, 3 with
+  // R 20 at distance 10, 4 without position, 5 with infinite radius at distance 100.
+  World w(6);
+  w.place(0, 0, 0, 5);
+  w.place(1, 3, 4, 1);
+  w.place(2, 5.000001, 0, 1);
+  w.place(3, 0, -10, 20);
+  w.place(4, nan, nan, 1);
+  w.place(5, 100, 0, inf);
+  const auto allowed = [&](const std::string& area) {
+    auto range = stage("range", {{"area", area}});
+    FilterTable table;
+    table.reset(6);
+    range->updateFilter(w.snapshot(), table);
+    std::vector<std::vector<int>> out(6);
+    for (AgentId s = 0; s < 6; ++s)
+      for (AgentId r = 0; r < 6; ++r)
+        if (r != s && table.allows(s, r)) out[s].push_back(static_cast<int>(r));
+    return out;
+  };
+  using L = std::vector<std::vector<int>>;
+  // sender: 0 reaches 1 (boundary) and 4 (unplaced); 3 reaches 0, 1 (d 14.3), 2 (d 11.2) and 4;
+  // 4 (unplaced) and 5 (infinite) reach everyone.
+  EXPECT_EQ(allowed("sender"), (L{{1, 4}, {4}, {4}, {0, 1, 2, 4}, {0, 1, 2, 3, 5}, {0, 1, 2, 3, 4}}));
+  // receiver: r hears s when s is within r's radius; 5 hears everyone placed, 4 is unrestricted.
+  EXPECT_EQ(allowed("receiver"), (L{{3, 4, 5}, {0, 3, 4, 5}, {3, 4, 5}, {4, 5}, {0, 1, 2, 3, 5}, {4}}));
+  EXPECT_EQ(allowed("both"), (L{{4}, {4}, {4}, {4}, {0, 1, 2, 3, 5}, {4}}));
+  EXPECT_EQ(allowed("either"), (L{{1, 3, 4, 5}, {0, 3, 4, 5}, {3, 4, 5}, {0, 1, 2, 4, 5}, {0, 1, 2, 3, 5}, {0, 1, 2, 3, 4}}));
+}
+
+TEST(Range, MatchesBruteForceOnRandomWorlds) {
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    // Sparse, dense, and a thin strip (a degenerate bounding box).
+    const std::size_t n = 150 + 40 * seed;
+    World w = random_world(seed, n, seed % 2 ? 60.0 : 25.0);
+    if (seed == 6)
+      for (std::size_t i = 0; i < n; ++i)
+        if (placed(w.views[i])) w.place(i, w.views[i].x * 50, 7.0, w.views[i].radius);
+    for (const char* area : areas) {
+      SCOPED_TRACE(std::string("seed ") + std::to_string(seed) + ", area " + area);
+      auto range = stage("range", {{"area", area}}, seed, n);
+      FilterTable table;
+      table.reset(n);
+      range->updateFilter(w.snapshot(), table);
+      expect_matches_brute_force(w, table, area);
+      // Move everyone a little and update the same instance again.
+      std::mt19937_64 random(seed + 100);
+      std::normal_distribution<double> step(0.0, 2.0);
+      for (std::size_t i = 0; i < n; ++i)
+        if (placed(w.views[i])) w.place(i, w.views[i].x + step(random), w.views[i].y + step(random), w.views[i].radius);
+      table.reset(n);
+      range->updateFilter(w.snapshot(1), table);
+      expect_matches_brute_force(w, table, area);
+    }
+  }
+}
+
+TEST(Range, EdgeWorlds) {
+  for (const char* area : areas) {
+    SCOPED_TRACE(area);
+    // Everyone at one point with radius 0; nobody placed; all radii infinite; a single agent.
+    World same(20), nowhere(10), unbounded(10), one(1);
+    for (std::size_t i = 0; i < 20; ++i) same.place(i, 1.5, -2.5, 0);
+    for (std::size_t i = 0; i < 10; ++i) nowhere.place(i, nan, 3, 4);
+    for (std::size_t i = 0; i < 10; ++i) unbounded.place(i, static_cast<double>(i) * 1e6, 0, inf);
+    one.place(0, 0, 0, 1);
+    for (World* w : {&same, &nowhere, &unbounded, &one}) {
+      auto range = stage("range", {{"area", area}});
+      FilterTable table;
+      table.reset(w->views.size());
+      range->updateFilter(w->snapshot(), table);
+      expect_matches_brute_force(*w, table, area);
+    }
+  }
+}
+
+TEST(Range, OnlyTakesAwayWhatEarlierStagesAllowed) {
+  const std::size_t n = 200;
+  World w = random_world(42, n, 40);
+  std::mt19937_64 random(7);
+  for (const char* area : areas) {
+    SCOPED_TRACE(area);
+    FilterTable before;
+    before.reset(n);
+    for (AgentId s = 0; s < n; s += 2) {  // every other sender reaches a random half
+      std::vector<AgentId> half;
+      for (AgentId r = 0; r < n; ++r)
+        if (random() % 2) half.push_back(r);
+      before.restrict_to(s, half);
+    }
+    FilterTable table = before;
+    auto range = stage("range", {{"area", area}});
+    range->updateFilter(w.snapshot(), table);
+    expect_matches_brute_force(w, table, area, &before);
+  }
+}
+
+TEST(Range, TenThousandAgentsUseTheGridNotAllPairs) {
+  // The benchmark world: 10,000 agents with circle(10) in 1 km x 1 km.
+  const std::size_t n = 10000;
+  World a(n), b(n);
+  std::mt19937_64 random(3);
+  std::uniform_real_distribution<double> coordinate(0.0, 1000.0), jiggle(-0.5, 0.5);
+  for (std::size_t i = 0; i < n; ++i) {
+    a.place(i, coordinate(random), coordinate(random), 10);
+    b.place(i, a.views[i].x + jiggle(random), a.views[i].y + jiggle(random), 10);
+  }
+  for (const char* area : {"sender", "either"}) {
+    SCOPED_TRACE(area);
+    auto range = stage("range", {{"area", area}}, 1, n);
+    FilterTable table;
+    using clock = std::chrono::steady_clock;
+    // Warm up on both worlds, then time alternating updates and count allocations.
+    for (int k = 0; k < 4; ++k) {
+      table.reset(n);
+      range->updateFilter((k % 2 ? b : a).snapshot(), table);
+    }
+    std::vector<double> seconds;
+    seconds.reserve(20);
+    const std::size_t allocations_before = allocation_count();
+    for (int k = 0; k < 20; ++k) {
+      table.reset(n);
+      const auto t0 = clock::now();
+      range->updateFilter((k % 2 ? b : a).snapshot(), table);
+      seconds.push_back(std::chrono::duration<double>(clock::now() - t0).count());
+    }
+    EXPECT_EQ(allocation_count() - allocations_before, 0u) << "a warm update allocated";
+    std::sort(seconds.begin(), seconds.end());
+    const double median = seconds[seconds.size() / 2];
+
+    // The yardstick: the same lists from all pairs, as a naive stage would make them.
+    const Mode mode = mode_of(area);
+    std::vector<std::vector<AgentId>> lists(n);
+    const auto t0 = clock::now();
+    std::size_t pairs = 0;
+    for (AgentId s = 0; s < n; ++s)
+      for (AgentId r = 0; r < n; ++r)
+        if (in_range(mode, b.views[s], b.views[r])) lists[s].push_back(r);
+    const double all_pairs = std::chrono::duration<double>(clock::now() - t0).count();
+    // And the result at this size.
+    std::size_t mismatches = 0;
+    for (AgentId s = 0; s < n; ++s) {
+      pairs += lists[s].size() - 1;
+      for (AgentId r = 0; r < n; ++r)
+        if (r != s) mismatches += table.allows(s, r) != std::binary_search(lists[s].begin(), lists[s].end(), r);
+    }
+    EXPECT_EQ(mismatches, 0u);
+    EXPECT_GT(pairs, n);  // about pi neighbours each
+    std::printf("range (%s), 10,000 agents: update %.3f ms (median of 20); all pairs %.1f ms; %zu links\n", area,
+                median * 1e3, all_pairs * 1e3, pairs);
+    EXPECT_LT(median, all_pairs / 20);
+    EXPECT_LT(median, 0.02);  // generous for a loaded 2-core machine; about 0.5 ms unloaded
+  }
+}
+
+TEST(Range, InitAllocatesInThePlugin) {
+  // The allocation counter sees the plugins' allocations (so the zero above means something).
+  const std::size_t before = allocation_count();
+  auto range = stage("range", {}, 1, 1000);
+  EXPECT_GT(allocation_count() - before, 5u);
+}
+
+TEST(Range, ParameterErrorsNameTheirPlace) {
+  EXPECT_EQ(init_error("range", {{"area", "sendr"}}), "w.yaml:3:7: area must be sender, receiver, both or either, got 'sendr'");
+  EXPECT_EQ(init_error("range", {{"area", "sender"}}), "(no error)");
+}
+
+// ---------------------------------------------------------------------------------------
+// drop
+
+// The drop decisions for `messages` broadcasts from rotating senders to `receivers` agents.
+std::vector<bool> drop_decisions(FilterModule& drop, std::size_t messages, AgentId senders, AgentId receivers) {
+  std::vector<bool> out;
+  out.reserve(messages * receivers);
+  const std::vector<std::uint8_t> bytes(8, 0);
+  Verdict v;
+  for (std::uint64_t id = 0; id < messages; ++id) {
+    const AgentId sender = static_cast<AgentId>(id % senders);
+    const MessageInfo m{id, sender, true, "t", "T", bytes, 0.01 * static_cast<double>(id), id};
+    for (AgentId r = 0; r < receivers; ++r) {
+      v.reset(0);
+      drop.forward(m, r, v);
+      out.push_back(v.dropped());
+      if (v.dropped()) {
+        EXPECT_EQ(v.reason(), "random loss");
+      }
+    }
+  }
+  return out;
+}
+
+TEST(Drop, RateWithinFourSigmaOfTheProbability) {
+  for (double p : {0.1, 0.5, 0.03}) {
+    auto drop = stage("drop", {{"probability", Value::format_number(p)}}, 11);
+    const std::vector<bool> d = drop_decisions(*drop, 1000, 50, 100);  // 100,000 pairs, 5,000 links
+    const double pairs = static_cast<double>(d.size());
+    const double dropped = static_cast<double>(std::count(d.begin(), d.end(), true));
+    const double sigma = std::sqrt(pairs * p * (1 - p));
+    EXPECT_NEAR(dropped, pairs * p, 4 * sigma) << "p = " << p;
+  }
+  // The default is 0.1.
+  auto drop = stage("drop", {}, 11);
+  const std::vector<bool> d = drop_decisions(*drop, 1000, 50, 100);
+  EXPECT_NEAR(static_cast<double>(std::count(d.begin(), d.end(), true)), 10000.0, 4 * std::sqrt(1e5 * 0.09));
+}
+
+TEST(Drop, ZeroAndOneAreExact) {
+  auto never = stage("drop", {{"probability", "0"}}, 5);
+  auto always = stage("drop", {{"probability", "1"}}, 5);
+  const std::vector<bool> n = drop_decisions(*never, 100, 7, 20), a = drop_decisions(*always, 100, 7, 20);
+  EXPECT_EQ(std::count(n.begin(), n.end(), true), 0);
+  EXPECT_EQ(std::count(a.begin(), a.end(), true), 2000);
+}
+
+TEST(Drop, SameSeedSameDecisionsOtherSeedOthers) {
+  auto one = stage("drop", {{"probability", "0.3"}}, 1234);
+  auto two = stage("drop", {{"probability", "0.3"}}, 1234);
+  auto other = stage("drop", {{"probability", "0.3"}}, 1235);
+  const std::vector<bool> a = drop_decisions(*one, 200, 10, 50), b = drop_decisions(*two, 200, 10, 50),
+                          c = drop_decisions(*other, 200, 10, 50);
+  EXPECT_EQ(a, b);
+  std::size_t differ = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) differ += a[k] != c[k];
+  // Independent streams differ on 2 p (1 - p) = 42 % of 10,000 pairs.
+  EXPECT_NEAR(static_cast<double>(differ), 4200.0, 4 * std::sqrt(10000 * 0.42 * 0.58));
+}
+
+TEST(Drop, ALinksDecisionsDoNotDependOnOtherLinksTraffic) {
+  // Link 3 -> 8 alone, and the same link with traffic on other links (its reverse, the same
+  // sender to others, others to the same receiver) in between.
+  auto alone = stage("drop", {{"probability", "0.5"}}, 99);
+  auto busy = stage("drop", {{"probability", "0.5"}}, 99);
+  const std::vector<std::uint8_t> bytes(8, 0);
+  std::vector<bool> a, b;
+  Verdict v;
+  std::uint64_t id = 0;
+  for (int k = 0; k < 500; ++k) {
+    const MessageInfo m{id++, 3, false, "t", "T", bytes, 0.0, 0};
+    v.reset(0);
+    alone->forward(m, 8, v);
+    a.push_back(v.dropped());
+
+    for (AgentId other : {8u, 1u, 2u}) {
+      const MessageInfo noise{id++, other, true, "t", "T", bytes, 0.0, 0};
+      for (AgentId r : {3u, 8u, 4u}) {
+        v.reset(0);
+        busy->forward(noise, r, v);
+      }
+    }
+    const MessageInfo same{id++, 3, false, "t", "T", bytes, 0.0, 0};
+    v.reset(0);
+    busy->forward(same, 4, v);  // same sender, another receiver
+    v.reset(0);
+    busy->forward(same, 8, v);
+    b.push_back(v.dropped());
+  }
+  EXPECT_EQ(a, b);
+  EXPECT_GT(std::count(a.begin(), a.end(), true), 150);
+}
+
+TEST(Drop, ParameterErrorsNameTheirPlace) {
+  EXPECT_EQ(init_error("drop", {{"probability", "1.5"}}), "w.yaml:3:7: probability must be between 0 and 1, got 1.5");
+  EXPECT_EQ(init_error("drop", {{"probability", "-0.1"}}), "w.yaml:3:7: probability must be between 0 and 1, got -0.1");
+  EXPECT_EQ(init_error("drop", {{"probability", "often"}}), "w.yaml:3:7: probability: expected a number between 0 and 1, got 'often'");
+}
+
+// ---------------------------------------------------------------------------------------
+// delay
+
+TEST(Delay, WithoutJitterExactlyTheMeanAddedToWhatCameBefore) {
+  auto delay = stage("delay", {{"mean", "0.05"}});
+  const std::vector<std::uint8_t> bytes(8, 0);
+  Verdict v;
+  for (std::uint64_t id = 0; id < 50; ++id) {
+    const MessageInfo m{id, static_cast<AgentId>(id % 5), true, "t", "T", bytes, 0.0, 0};
+    v.reset(0);
+    delay->receive(m, v);
+    delay->forward(m, 7, v);
+    EXPECT_EQ(v.delay(), 0.05);
+    v.reset(0.02);
+    delay->forward(m, 8, v);
+    EXPECT_EQ(v.delay(), 0.02 + 0.05);
+    EXPECT_FALSE(v.dropped());
+  }
+  auto fallback = stage("delay");
+  v.reset(0);
+  const MessageInfo m{0, 0, true, "t", "T", bytes, 0.0, 0};
+  fallback->forward(m, 1, v);
+  EXPECT_EQ(v.delay(), 0.05);  // the default mean
+}
+
+TEST(Delay, JitterStaysWithinItsBoundsAndIsReproducible) {
+  auto a = stage("delay", {{"mean", "0.05"}, {"jitter", "0.02"}}, 8);
+  auto b = stage("delay", {{"mean", "0.05"}, {"jitter", "0.02"}}, 8);
+  const std::vector<std::uint8_t> bytes(8, 0);
+  double lo = inf, hi = -inf, sum = 0;
+  const int pairs = 20000;
+  Verdict v, w;
+  for (int k = 0; k < pairs; ++k) {
+    const MessageInfo m{static_cast<std::uint64_t>(k), static_cast<AgentId>(k % 13), true, "t", "T", bytes, 0.0, 0};
+    v.reset(0);
+    a->forward(m, static_cast<AgentId>(k % 7), v);
+    w.reset(0);
+    b->forward(m, static_cast<AgentId>(k % 7), w);
+    EXPECT_EQ(v.delay(), w.delay());
+    lo = std::min(lo, v.delay());
+    hi = std::max(hi, v.delay());
+    sum += v.delay();
+  }
+  EXPECT_GE(lo, 0.05 - 0.02);
+  EXPECT_LE(hi, 0.05 + 0.02);
+  EXPECT_LT(lo, 0.0301);  // the whole interval is used
+  EXPECT_GT(hi, 0.0699);
+  // Uniform on [0.03, 0.07]: standard deviation 0.04 / sqrt(12).
+  EXPECT_NEAR(sum / pairs, 0.05, 4 * 0.04 / std::sqrt(12.0) / std::sqrt(static_cast<double>(pairs)));
+}
+
+TEST(Delay, JitterLargerThanTheMeanIsClampedAtZero) {
+  auto delay = stage("delay", {{"mean", "0.01"}, {"jitter", "0.05"}}, 3);
+  const std::vector<std::uint8_t> bytes(8, 0);
+  int zeros = 0;
+  Verdict v;
+  for (int k = 0; k < 10000; ++k) {
+    const MessageInfo m{static_cast<std::uint64_t>(k), 1, true, "t", "T", bytes, 0.0, 0};
+    v.reset(0);
+    delay->forward(m, 2, v);
+    EXPECT_GE(v.delay(), 0.0);
+    EXPECT_LE(v.delay(), 0.06);
+    zeros += v.delay() == 0.0;
+  }
+  EXPECT_NEAR(zeros, 4000, 4 * std::sqrt(10000 * 0.4 * 0.6));  // P(u < -0.01) = 0.4
+}
+
+TEST(Delay, ParameterErrorsNameTheirPlace) {
+  EXPECT_EQ(init_error("delay", {{"mean", "-1"}}), "w.yaml:3:7: mean must be a finite number of seconds >= 0, got -1");
+  EXPECT_EQ(init_error("delay", {{"mean", "0.1"}, {"jitter", "soon"}}),
+            "w.yaml:4:7: jitter: expected a duration in seconds, got 'soon'");
+}
+
+// ---------------------------------------------------------------------------------------
+// bandwidth
+
+// One message through a stage the way the router passes it: receive() once, then forward()
+// per receiver; returns the total delay per receiver (negative when dropped).
+struct Passage {
+  bool dropped_on_send = false;
+  std::vector<double> delays;  // per receiver, -1 when dropped
+  std::string reason;
+};
+Passage pass(FilterModule& stage, const MessageInfo& m, const std::vector<AgentId>& receivers) {
+  Passage out;
+  Verdict v;
+  v.reset(0);
+  stage.receive(m, v);
+  if (v.dropped()) {
+    out.dropped_on_send = true;
+    out.reason = v.reason();
+    out.delays.assign(receivers.size(), -1);
+    return out;
+  }
+  const double message_delay = v.delay();
+  for (AgentId r : receivers) {
+    v.reset(message_delay);  // forward() sees the delay accumulated so far, as in the router
+    stage.forward(m, r, v);
+    if (v.dropped()) out.reason = v.reason();
+    out.delays.push_back(v.dropped() ? -1 : v.delay());
+  }
+  return out;
+}
+
+TEST(Bandwidth, UnlimitedAddsNothing) {
+  auto bandwidth = stage("bandwidth", {}, 1, 4);
+  const std::vector<std::uint8_t> bytes(1000, 0);
+  for (std::uint64_t id = 0; id < 100; ++id) {
+    const MessageInfo m{id, 0, true, "t", "T", bytes, 0.0, 0};
+    EXPECT_EQ(pass(*bandwidth, m, {1, 2, 3}).delays, (std::vector<double>{0, 0, 0}));
+  }
+}
+
+TEST(Bandwidth, HandComputedQueueing) {
+  // 1000 B/s out, 500 B/s in, 100-byte messages plus 25 bytes of overhead, from 0 to 1 and 2.
+  auto bandwidth = stage("bandwidth", {{"sender_rate", "1000"}, {"receiver_rate", "500"}, {"overhead", "25"}}, 1, 3);
+  const std::vector<std::uint8_t> bytes(100, 0);
+  // First message at t = 0: sent in 0.125 s, then received in 0.25 s.
+  const Passage first = pass(*bandwidth, MessageInfo{0, 0, true, "t", "T", bytes, 0.0, 0}, {1, 2});
+  EXPECT_DOUBLE_EQ(first.delays[0], 0.375);
+  EXPECT_DOUBLE_EQ(first.delays[1], 0.375);
+  // Second at t = 0.01: waits for the transmitter until 0.125, sent at 0.25; the receivers are
+  // busy until 0.375, so it is received at 0.625: 0.615 after it was sent.
+  const Passage second = pass(*bandwidth, MessageInfo{1, 0, true, "t", "T", bytes, 0.01, 1}, {1, 2});
+  EXPECT_DOUBLE_EQ(second.delays[0], 0.615);
+  // A message from 1 to 2 at t = 1: both idle again.
+  const Passage third = pass(*bandwidth, MessageInfo{2, 1, false, "t", "T", bytes, 1.0, 100}, {2});
+  EXPECT_DOUBLE_EQ(third.delays[0], 0.375);
+}
+
+// Offers `per_step` messages of `size` bytes from each sender at every step of 0.01 s for
+// `seconds`, to `receivers`; returns the bytes that finished (delivered) by then, per receiver.
+std::vector<double> saturate(FilterModule& stage, std::vector<AgentId> senders, std::vector<AgentId> receivers, std::size_t size,
+                             double seconds, std::size_t* dropped = nullptr) {
+  const std::vector<std::uint8_t> bytes(size, 0);
+  std::vector<double> delivered(receivers.size(), 0.0);
+  std::uint64_t id = 0;
+  const auto steps = static_cast<std::uint64_t>(std::llround(seconds / 0.01));
+  for (std::uint64_t k = 0; k < steps; ++k)
+    for (AgentId s : senders) {
+      const double t = 0.01 * static_cast<double>(k);
+      std::vector<AgentId> to;
+      for (AgentId r : receivers)
+        if (r != s) to.push_back(r);
+      const Passage p = pass(stage, MessageInfo{id++, s, true, "t", "T", bytes, t, k}, to);
+      for (std::size_t j = 0; j < to.size(); ++j) {
+        if (p.delays[j] < 0) {
+          if (dropped) ++*dropped;
+          EXPECT_EQ(p.reason, "bandwidth queue full");
+          continue;
+        }
+        if (t + p.delays[j] <= seconds + 1e-9)
+          delivered[static_cast<std::size_t>(std::find(receivers.begin(), receivers.end(), to[j]) - receivers.begin())] +=
+              static_cast<double>(size);
+      }
+    }
+  return delivered;
+}
+
+TEST(Bandwidth, SaturatedSenderDeliversItsRate) {
+  // 200-byte messages at 100 per second (20 kB/s offered) through a 3 kB/s transmitter.
+  auto bandwidth = stage("bandwidth", {{"sender_rate", "3000"}}, 1, 2);
+  const std::vector<double> got = saturate(*bandwidth, {0}, {1}, 200, 20.0);
+  EXPECT_NEAR(got[0] / 20.0, 3000.0, 0.05 * 3000.0);
+  EXPECT_NEAR(got[0] / 20.0, 3000.0, 200.0 / 20.0);  // in fact to one message
+}
+
+TEST(Bandwidth, SaturatedReceiverDeliversItsRate) {
+  // Five senders, one message per step each, into a 2 kB/s receiver; the others are idle.
+  auto bandwidth = stage("bandwidth", {{"receiver_rate", "2000"}}, 1, 6);
+  const std::vector<double> got = saturate(*bandwidth, {1, 2, 3, 4, 5}, {0}, 100, 20.0);
+  EXPECT_NEAR(got[0] / 20.0, 2000.0, 0.05 * 2000.0);
+}
+
+TEST(Bandwidth, ABroadcastUsesTheTransmitterOnce) {
+  // 1000 B/s out, unlimited in: one 100-byte broadcast to 50 receivers takes 0.1 s for all.
+  auto bandwidth = stage("bandwidth", {{"sender_rate", "1000"}}, 1, 51);
+  std::vector<AgentId> receivers;
+  for (AgentId r = 1; r <= 50; ++r) receivers.push_back(r);
+  const std::vector<std::uint8_t> bytes(100, 0);
+  const Passage p = pass(*bandwidth, MessageInfo{0, 0, true, "t", "T", bytes, 0.0, 0}, receivers);
+  for (double d : p.delays) EXPECT_DOUBLE_EQ(d, 0.1);
+}
+
+TEST(Bandwidth, TheQueueBoundDropsTheExcessAndBoundsTheDelay) {
+  // 1000 B/s, 100-byte messages every 0.01 s (10x the rate), at most 1050 bytes queued (not a
+  // multiple of the message, so that no decision sits on the boundary): the transmitter takes
+  // the messages of steps 0 to 10, then one per 0.1 s (steps 15, 25, ..., 995), and no
+  // accepted message is done later than queue / rate = 1.05 s after its sending.
+  auto bandwidth = stage("bandwidth", {{"sender_rate", "1000"}, {"queue", "1050"}}, 1, 2);
+  const std::vector<std::uint8_t> bytes(100, 0);
+  int accepted = 0, dropped = 0;
+  double worst = 0;
+  for (std::uint64_t k = 0; k < 1000; ++k) {
+    const Passage p = pass(*bandwidth, MessageInfo{k, 0, true, "t", "T", bytes, 0.01 * static_cast<double>(k), k}, {1});
+    if (p.dropped_on_send) {
+      ++dropped;
+      EXPECT_EQ(p.reason, "bandwidth queue full");
+    } else {
+      ++accepted;
+      worst = std::max(worst, p.delays[0]);
+    }
+  }
+  EXPECT_LE(worst, 1.05 + 1e-9);
+  EXPECT_GT(worst, 1.04);
+  EXPECT_EQ(accepted, 11 + 99);
+  EXPECT_EQ(accepted + dropped, 1000);
+  // On the receiving side the bound drops per receiver.
+  auto in = stage("bandwidth", {{"receiver_rate", "1000"}, {"queue", "500"}}, 1, 3);
+  std::size_t lost = 0;
+  const std::vector<double> got = saturate(*in, {1, 2}, {0}, 100, 10.0, &lost);
+  EXPECT_NEAR(got[0] / 10.0, 1000.0, 50.0);
+  EXPECT_GT(lost, 1700u);  // 2000 offered, about 104 taken
+}
+
+TEST(Bandwidth, AMessageLargerThanTheQueueIsAlwaysDropped) {
+  auto bandwidth = stage("bandwidth", {{"sender_rate", "1000"}, {"queue", "50"}, {"overhead", "8"}}, 1, 2);
+  const std::vector<std::uint8_t> bytes(45, 0);
+  EXPECT_TRUE(pass(*bandwidth, MessageInfo{0, 0, true, "t", "T", bytes, 0.0, 0}, {1}).dropped_on_send);
+  const std::vector<std::uint8_t> small(42, 0);
+  EXPECT_FALSE(pass(*bandwidth, MessageInfo{1, 0, true, "t", "T", small, 0.0, 0}, {1}).dropped_on_send);
+}
+
+TEST(Bandwidth, ParameterErrorsNameTheirPlace) {
+  EXPECT_EQ(init_error("bandwidth", {{"sender_rate", "-5"}}), "w.yaml:3:7: sender_rate must be a finite number of bytes/s >= 0, got -5");
+  EXPECT_EQ(init_error("bandwidth", {{"sender_rate", "10"}, {"queue", "lots"}}),
+            "w.yaml:4:7: queue: expected a number of bytes, got 'lots'");
+}
+
+}  // namespace

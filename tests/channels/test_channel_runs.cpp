@@ -1,0 +1,266 @@
+// Channels in a whole run: beacon agents in the engine, in-process, with COMMUNICATION
+// chains; the router's statistics checked against counts computed by brute force.
+#include "engine.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+using namespace ascari;
+
+namespace {
+
+PluginLoader plugins() { return PluginLoader({ASCARI_PLUGIN_DIR}); }
+
+// Static beacons (v = w = 0) at random places in a 20 m square with radii 2 .. 6 m, their
+// counters visible as commands.
+std::string beacon_world(const std::string& communication, const std::string& beacon_parameters = "", int count = 40,
+                         const std::string& seed = "7") {
+  return R"(
+WORLD:
+  TIME_STEP: 0.01
+  SEED: )" + seed + R"(
+  BEHAVIORS:
+  - name: beacon_bot
+    states: [x, y, theta]
+    control_commands: [v, w, beacon_sent, beacon_heard, beacon_heard_from, beacon_gaps]
+    DYNAMIC_MAP: {x: 'v*cos(theta)', y: 'v*sin(theta)', theta: 'w'}
+  AGENTS:
+  - agent: b
+    COUNT: )" + std::to_string(count) + R"(
+    BEHAVIOR: beacon_bot
+    CONTROLLER: beacon
+    COMMUNICATION_AREA: circle(4 + 2*sin(i))
+    INITIAL: {x: 'rand(0, 20)', y: 'rand(0, 20)', theta: 0}
+)" + beacon_parameters + R"(
+  COMMUNICATION:
+)" + communication;
+}
+
+// For each sender, how many others are within its radius (range's default area: sender).
+std::vector<std::uint64_t> neighbours(const Engine& engine) {
+  const StateDatabase& db = engine.database();
+  const std::size_t n = db.size();
+  std::vector<std::uint64_t> out(n, 0);
+  for (std::size_t s = 0; s < n; ++s) {
+    const double R = engine.world().agents[s].area.radius;
+    for (std::size_t r = 0; r < n; ++r) {
+      if (r == s) continue;
+      const double dx = db.state(r)[0] - db.state(s)[0], dy = db.state(r)[1] - db.state(s)[1];
+      out[s] += dx * dx + dy * dy <= R * R;
+    }
+  }
+  return out;
+}
+
+double command(const Engine& engine, std::size_t agent, std::size_t k) { return engine.database().command(agent)[k]; }
+enum { beacon_sent = 2, beacon_heard = 3, beacon_heard_from = 4, beacon_gaps = 5 };
+
+struct Outcome {
+  MessageStats stats;
+  std::vector<std::uint64_t> neighbours;
+  std::vector<double> heard, heard_from;
+  double gaps = 0;  // messages whose counter was not the one expected from their sender
+};
+
+// in_order: no channel in the chain reorders messages (no jitter).
+Outcome run(const std::string& yaml, int steps, unsigned threads = 1, bool in_order = true) {
+  const WorldConfig world = parse_world(yaml, "channels.yaml", {});
+  PluginLoader p = plugins();
+  Engine engine(world, p, threads);
+  for (int k = 0; k < steps; ++k) engine.step();
+  Outcome out{engine.message_stats(), neighbours(engine), {}, {}};
+  for (std::size_t i = 0; i < engine.database().size(); ++i) {
+    if (engine.database().command(i).size() <= beacon_gaps) continue;  // a behaviour without the counters
+    out.heard.push_back(command(engine, i, beacon_heard));
+    out.heard_from.push_back(command(engine, i, beacon_heard_from));
+    EXPECT_EQ(command(engine, i, beacon_sent), static_cast<double>(engine.message_stats().agents[i].sent));
+    out.gaps += command(engine, i, beacon_gaps);
+    // A gap is a loss or a reordering.
+    if (engine.message_stats().dropped == 0 && in_order) {
+      EXPECT_EQ(command(engine, i, beacon_gaps), 0.0);
+    }
+  }
+  return out;
+}
+
+TEST(ChannelRuns, RangeThenDropAccountsForEveryPair) {
+  const std::string yaml = beacon_world(R"(
+  - plugin: range
+  - plugin: drop
+    probability: 0.2
+)");
+  // 200 steps of 0.01 s, a broadcast every 0.1 s from t = 0: 20 per agent.
+  const Outcome r = run(yaml, 200);
+  const MessageStats& s = r.stats;
+  const std::uint64_t per_agent = 20;
+  EXPECT_EQ(s.sent, 40 * per_agent);
+  std::uint64_t attempted = 0;
+  for (std::size_t a = 0; a < 40; ++a) {
+    EXPECT_EQ(s.agents[a].sent, per_agent);
+    EXPECT_EQ(s.agents[a].delivered + s.agents[a].dropped, per_agent * r.neighbours[a]) << "agent " << a;
+    attempted += per_agent * r.neighbours[a];
+  }
+  ASSERT_GT(attempted, 1000u);  // the world is not trivially empty
+  EXPECT_EQ(s.delivered + s.dropped + s.in_flight, attempted);
+  EXPECT_EQ(s.in_flight, 0u);  // the last broadcasts (step 190) were due at step 191
+
+  // Broadcasts out of range are not drops; every drop is the drop stage's, for its reason.
+  ASSERT_EQ(s.stages.size(), 2u);
+  EXPECT_EQ(s.stages[0].plugin, "range");
+  EXPECT_EQ(s.stages[0].dropped, 0u);
+  EXPECT_EQ(s.stages[1].plugin, "drop");
+  EXPECT_EQ(s.stages[1].dropped, s.dropped);
+  EXPECT_EQ(s.stages[1].reasons.size(), 1u);
+  EXPECT_EQ(s.stages[1].reasons.at("random loss"), s.dropped);
+  const double sigma = std::sqrt(static_cast<double>(attempted) * 0.2 * 0.8);
+  EXPECT_NEAR(static_cast<double>(s.dropped), 0.2 * static_cast<double>(attempted), 4 * sigma);
+
+  // What the beacons heard is what was delivered, all one step after sending.
+  double heard = 0;
+  for (double h : r.heard) heard += h;
+  EXPECT_EQ(heard, static_cast<double>(s.delivered));
+  EXPECT_EQ(s.delay_steps.size(), 1u);
+  EXPECT_EQ(s.delay_steps.at(1), s.delivered);
+
+  // The same with two threads, and another realisation with another seed.
+  const Outcome two = run(yaml, 200, 2);
+  EXPECT_EQ(two.stats.delivered, s.delivered);
+  EXPECT_EQ(two.stats.dropped, s.dropped);
+  for (std::size_t a = 0; a < 40; ++a) EXPECT_EQ(two.stats.agents[a].received, s.agents[a].received);
+  EXPECT_EQ(two.heard, r.heard);
+}
+
+TEST(ChannelRuns, ASeedChangesTheDropsButNotTheAccounting) {
+  const std::string chain = R"(
+  - plugin: range
+  - plugin: drop
+    probability: 0.2
+)";
+  const Outcome a = run(beacon_world(chain, "", 40, "7"), 200);
+  // SEED also moves the agents (rand in INITIAL), so compare each against its own brute force.
+  const Outcome b = run(beacon_world(chain, "", 40, "8"), 200);
+  for (const Outcome* r : {&a, &b}) {
+    std::uint64_t attempted = 0;
+    for (std::uint64_t n : r->neighbours) attempted += 20 * n;
+    EXPECT_EQ(r->stats.delivered + r->stats.dropped + r->stats.in_flight, attempted);
+  }
+  EXPECT_NE(a.heard, b.heard);
+}
+
+TEST(ChannelRuns, DelayIsQuantisedToSteps) {
+  // 0.05 s at TIME_STEP 0.01: every message readable five steps after it was sent.
+  const Outcome r = run(beacon_world(R"(
+  - plugin: range
+  - plugin: delay
+    mean: 0.05
+)"),
+                    200);
+  ASSERT_GT(r.stats.delivered, 0u);
+  EXPECT_EQ(r.stats.delay_steps.size(), 1u);
+  EXPECT_EQ(r.stats.delay_steps.at(5), r.stats.delivered);
+  EXPECT_EQ(r.stats.dropped, 0u);
+  EXPECT_EQ(r.stats.in_flight, 0u);
+
+  // With jitter 0.02: between round(0.03 / 0.01) = 3 and round(0.07 / 0.01) = 7 steps; with a
+  // broadcast at every step, later messages overtake earlier ones.
+  const Outcome j = run(beacon_world(R"(
+  - plugin: range
+  - plugin: delay
+    mean: 0.05
+    jitter: 0.02
+)",
+                                     "    period: 0.01\n"),
+                         200, 1, false);
+  EXPECT_GT(j.gaps, 0.0);  // jitter reorders
+  std::uint64_t total = 0;
+  for (const auto& [steps, count] : j.stats.delay_steps) {
+    EXPECT_GE(steps, 3u);
+    EXPECT_LE(steps, 7u);
+    total += count;
+  }
+  EXPECT_EQ(total, j.stats.delivered);
+  EXPECT_GE(j.stats.delay_steps.size(), 4u);
+}
+
+TEST(ChannelRuns, BandwidthLimitsTheDeliveredBytes) {
+  // Two beacons 1 m apart, broadcasting at every step 200 bytes of padding (240 bytes on the
+  // wire: three doubles, the counter, the padding's length and the padding), 24 kB/s offered
+  // each, through 4 kB/s transmitters: each delivers 4 kB/s.
+  const std::string yaml = R"(
+WORLD:
+  TIME_STEP: 0.01
+  BEHAVIORS:
+  - name: still
+    states: [x, y, theta]
+    DYNAMIC_MAP: {x: '0', y: '0', theta: '0'}
+  AGENTS:
+  - agent: b
+    COUNT: 2
+    BEHAVIOR: still
+    CONTROLLER: beacon
+    INITIAL: {x: i, y: 0, theta: 0}
+    period: 0.01
+    payload: 200
+  COMMUNICATION:
+  - plugin: bandwidth
+    sender_rate: 4000
+)";
+  const Outcome r = run(yaml, 1000);  // 10 s
+  EXPECT_EQ(r.stats.sent, 2000u);
+  EXPECT_EQ(r.stats.bytes_sent, 2000u * 240u);
+  const double rate = static_cast<double>(r.stats.bytes_delivered) / 2 / 10.0;
+  EXPECT_NEAR(rate, 4000.0, 0.05 * 4000.0);
+  EXPECT_EQ(r.stats.delivered + r.stats.in_flight, 2000u);  // unbounded queue: nothing dropped
+
+  // With a 2400-byte queue the excess is dropped and counted; the rate stays.
+  std::string bounded = yaml + "    queue: 2400\n";
+  const Outcome q = run(bounded, 1000);
+  EXPECT_GT(q.stats.dropped, 1500u);
+  EXPECT_EQ(q.stats.stages[0].reasons.at("bandwidth queue full"), q.stats.dropped);
+  EXPECT_EQ(q.stats.delivered + q.stats.dropped + q.stats.in_flight, 2000u);
+  EXPECT_NEAR(static_cast<double>(q.stats.bytes_delivered) / 2 / 10.0, 4000.0, 0.05 * 4000.0);
+}
+
+TEST(ChannelRuns, IdealIsLikeNoChain) {
+  const Outcome r = run(beacon_world("  - plugin: ideal\n", "", 10), 100);
+  EXPECT_EQ(r.stats.sent, 100u);
+  EXPECT_EQ(r.stats.delivered, 100u * 9u);
+  for (double from : r.heard_from) EXPECT_EQ(from, 9.0);
+}
+
+TEST(ChannelRuns, ParameterErrorsInTheConfigNameTheirPlace) {
+  const std::string yaml = beacon_world(R"(
+  - plugin: range
+  - plugin: drop
+    probability: 2
+)");
+  // Where "2" is: its line and column (1-based).
+  const std::size_t at = yaml.find("probability: 2") + std::string("probability: ").size();
+  const std::size_t line = static_cast<std::size_t>(std::count(yaml.begin(), yaml.begin() + static_cast<long>(at), '\n')) + 1;
+  const std::size_t column = at - yaml.rfind('\n', at);
+  const std::string where = "channels.yaml:" + std::to_string(line) + ":" + std::to_string(column);
+  try {
+    const WorldConfig world = parse_world(yaml, "channels.yaml", {});
+    PluginLoader p = plugins();
+    Engine engine(world, p, 1);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), where + ": probability must be between 0 and 1, got 2");
+  }
+  try {
+    const WorldConfig world = parse_world(beacon_world("  - plugin: range\n    area: sometimes\n"), "channels.yaml", {});
+    PluginLoader p = plugins();
+    Engine engine(world, p, 1);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(": area must be sender, receiver, both or either, got 'sometimes'"), std::string::npos)
+        << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("channels.yaml:", 0), 0u) << e.what();
+  }
+}
+
+}  // namespace
