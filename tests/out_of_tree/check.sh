@@ -22,4 +22,4 @@ tail -n 1 "$work/orbit.csv" | awk -F, '{ r = sqrt(($3-2)^2 + ($4-3)^2); printf "
 # 2 beacons x 200 broadcasts, each lost with probability 25/50: 200 drops expected, sd 10.
 jq -e '.channel_stages[1] as $f | ($f.plugin == "fading") and ($f.reasons.faded == $f.dropped)
        and ($f.dropped > 160) and ($f.dropped < 240)' "$work/fading.json" >/dev/null
-echo "fading dropped $(jq '.channel_stages[1].dropped' "$work/fading.json") of $(jq '.messages_sent' "$work/fading.json") x 1 pairs"
+echo "fading dropped $(jq '.channel_stages[1].dropped' "$work/fading.json") of $(jq '.messages_sent' "$work/fading.json") pairs"
