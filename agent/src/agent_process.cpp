@@ -171,7 +171,11 @@ void AgentProcess::run() {
       for (std::size_t k = 0; k < laws.size(); ++k) {
         if (states.agents[k].agent != commands.agents[k].agent || states.agents[k].state.size() != state_counts[k])
           throw AgentLinkError("the server broke the protocol: a state of the wrong agent or size");
-        mailboxes[k].inbox.swap(states.agents[k].inbox);
+        for (wire::Delivery& d : states.agents[k].inbox)
+          mailboxes[k].inbox.push_back({std::make_shared<const SharedMessage>(SharedMessage{
+                                            d.sender, std::move(d.topic), d.type_hash, std::move(d.type_name), d.sent_at, 0,
+                                            std::move(d.bytes)}),
+                                        d.delivered_at});
         ports[k]->accept();
         if (laws[k]) laws[k]->control(states.time, h.step, states.agents[k].state, commands.agents[k].command);
         commands.agents[k].outbox.swap(mailboxes[k].outbox);

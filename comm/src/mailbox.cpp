@@ -53,8 +53,8 @@ void MailboxPort::send(std::uint32_t topic, std::span<const std::string> to, std
 
 void MailboxPort::accept() {
   for (Topic& t : topics_) t.taken.clear();
-  for (wire::Delivery& d : mailbox_->inbox)
-    if (Topic* t = find_topic(d.topic)) t->unread.push_back(std::move(d));
+  for (InboxEntry& e : mailbox_->inbox)
+    if (Topic* t = find_topic(e.message->topic)) t->unread.push_back(std::move(e));
   // Messages on topics this agent has no receiver for reached it, and are not kept.
   mailbox_->inbox.clear();
 }
@@ -62,17 +62,20 @@ void MailboxPort::accept() {
 std::vector<IncomingMessage> MailboxPort::take(std::uint32_t topic) {
   Topic& t = topics_.at(topic);
   t.taken.clear();
-  for (wire::Delivery& d : t.unread) {
-    if (d.type_hash != t.type.hash)
-      throw std::runtime_error("topic '" + t.name + "': a message from '" + directory_->name(d.sender) + "' has type '" +
-                               d.type_name + "', but agent '" + directory_->name(self_) + "' receives '" + t.type.name + "'");
-    t.taken.push_back(std::move(d));
+  for (InboxEntry& e : t.unread) {
+    const SharedMessage& m = *e.message;
+    if (m.type_hash != t.type.hash)
+      throw std::runtime_error("topic '" + t.name + "': a message from '" + directory_->name(m.sender) + "' has type '" +
+                               m.type_name + "', but agent '" + directory_->name(self_) + "' receives '" + t.type.name + "'");
+    t.taken.push_back(std::move(e));
   }
   t.unread.clear();
   std::vector<IncomingMessage> out;
   out.reserve(t.taken.size());
-  for (const wire::Delivery& d : t.taken)
-    out.push_back({d.sender, directory_->name(d.sender), d.sent_at, d.delivered_at, d.type_hash, d.type_name, d.bytes});
+  for (const InboxEntry& e : t.taken) {
+    const SharedMessage& m = *e.message;
+    out.push_back({m.sender, directory_->name(m.sender), m.sent_at, e.delivered_at, m.type_hash, m.type_name, m.bytes});
+  }
   return out;
 }
 

@@ -7,15 +7,31 @@
 
 #include <ascari/message_port.hpp>
 
-#include <mutex>
+#include <memory>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
 namespace ascari {
 
+// A message on its way: stored once, shared by every receiver it is delivered to.
+struct SharedMessage {
+  std::uint32_t sender = 0;
+  std::string topic;
+  std::uint64_t type_hash = 0;
+  std::string type_name;
+  double sent_at = 0;
+  std::uint64_t sent_step = 0;
+  std::vector<std::uint8_t> bytes;
+};
+
+struct InboxEntry {
+  std::shared_ptr<const SharedMessage> message;
+  double delivered_at = 0;
+};
+
 struct Mailbox {
-  std::vector<wire::Delivery> inbox;   // due at this control step, filled before the control law runs
+  std::vector<InboxEntry> inbox;       // due at this control step, filled before the control law runs
   std::vector<wire::Outgoing> outbox;  // sent during this control step
 };
 
@@ -48,8 +64,8 @@ private:
   struct Topic {
     std::string name;
     TypeTag type;
-    std::vector<wire::Delivery> unread;
-    std::vector<wire::Delivery> taken;  // returned by the last take(), alive until the next take() or accept()
+    std::vector<InboxEntry> unread;
+    std::vector<InboxEntry> taken;  // returned by the last take(), alive until the next take() or accept()
   };
   Topic* find_topic(std::string_view name);
 

@@ -280,7 +280,20 @@ void AgentServer::send_states(const StateDatabase& database, std::vector<Mailbox
       wire::AgentState& out = session->state_out_.agents[k];
       const std::span<const double> x = database.state(i);
       std::copy(x.begin(), x.end(), out.state.begin());
-      out.inbox.swap(mailboxes[i].inbox);
+      // Copied into the frame's reused deliveries: their buffers keep their capacity.
+      const std::vector<InboxEntry>& inbox = mailboxes[i].inbox;
+      out.inbox.resize(inbox.size());
+      for (std::size_t m = 0; m < inbox.size(); ++m) {
+        const SharedMessage& message = *inbox[m].message;
+        wire::Delivery& d = out.inbox[m];
+        d.sender = message.sender;
+        d.topic = message.topic;
+        d.type_hash = message.type_hash;
+        d.type_name = message.type_name;
+        d.sent_at = message.sent_at;
+        d.delivered_at = inbox[m].delivered_at;
+        d.bytes.assign(message.bytes.begin(), message.bytes.end());
+      }
       mailboxes[i].inbox.clear();
     }
     session->replied_ = false;

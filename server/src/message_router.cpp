@@ -67,8 +67,8 @@ void MessageRouter::route_one(wire::Outgoing& out, AgentId sender, std::uint64_t
   stats_.agents[sender].sent += 1;
   stats_.agents[sender].bytes_sent += out.bytes.size();
   stats_.bytes_sent += out.bytes.size();
-  const auto stored = std::make_shared<Stored>(
-      Stored{sender, std::move(out.topic), out.type_hash, std::move(out.type_name), sent_at, sent_step, std::move(out.bytes)});
+  const auto stored = std::make_shared<SharedMessage>(
+      SharedMessage{sender, std::move(out.topic), out.type_hash, std::move(out.type_name), sent_at, sent_step, std::move(out.bytes)});
   const MessageInfo info{next_id_++, sender,         out.broadcast, stored->topic, stored->type_name,
                          stored->bytes, stored->sent_at, sent_step};
 
@@ -138,9 +138,8 @@ void MessageRouter::route_one(wire::Outgoing& out, AgentId sender, std::uint64_t
 
 void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step, double time) {
   while (!pending_.empty() && pending_.begin()->first <= step) {
-    for (const Pending& p : pending_.begin()->second) {
-      const Stored& m = *p.message;
-      mailboxes[p.receiver].inbox.push_back({m.sender, m.topic, m.type_hash, m.type_name, m.sent_at, time, m.bytes});
+    for (Pending& p : pending_.begin()->second) {
+      const SharedMessage& m = *p.message;
       --stats_.in_flight;
       ++stats_.delivered;
       stats_.bytes_delivered += m.bytes.size();
@@ -148,6 +147,7 @@ void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step,
       stats_.agents[p.receiver].received += 1;
       stats_.agents[p.receiver].bytes_received += m.bytes.size();
       stats_.delay_steps[step - m.sent_step] += 1;
+      mailboxes[p.receiver].inbox.push_back({std::move(p.message), time});
     }
     pending_.erase(pending_.begin());
   }

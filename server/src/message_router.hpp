@@ -54,18 +54,9 @@ public:
   const MessageStats& stats() const { return stats_; }
 
 private:
-  struct Stored {
-    AgentId sender;
-    std::string topic;
-    std::uint64_t type_hash;
-    std::string type_name;
-    double sent_at;
-    std::uint64_t sent_step;
-    std::vector<std::uint8_t> bytes;
-  };
   struct Pending {
     AgentId receiver;
-    std::shared_ptr<const Stored> message;
+    std::shared_ptr<const SharedMessage> message;
   };
   struct Candidate {
     AgentId receiver;

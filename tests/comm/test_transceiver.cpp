@@ -68,7 +68,10 @@ void exchange(std::vector<Agent*> agents, double now) {
     for (wire::Outgoing& m : from->mailbox_.outbox)
       for (Agent* to : agents) {
         const bool addressed = m.broadcast ? to != from : std::find(m.to.begin(), m.to.end(), to->id_) != m.to.end();
-        if (addressed) to->mailbox_.inbox.push_back({from->id_, m.topic, m.type_hash, m.type_name, now - 0.01, now, m.bytes});
+        if (addressed)
+          to->mailbox_.inbox.push_back(
+              {std::make_shared<const SharedMessage>(SharedMessage{from->id_, m.topic, m.type_hash, m.type_name, now - 0.01, 0, m.bytes}),
+               now});
       }
     from->mailbox_.outbox.clear();
   }
