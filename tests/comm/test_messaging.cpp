@@ -119,11 +119,12 @@ TEST(Messaging, SameResultsWithAnyThreadCount) {
   EXPECT_EQ(one.engine->message_stats().delivered, two.engine->message_stats().delivered);
 }
 
-TEST(Messaging, ProcessesExchangeMessagesLikeThreads) {
+TEST(Messaging, ProcessesExchangeMessagesLikeThreadsThroughALossyChannel) {
   const std::string config = test::temp_path("chat-processes.yaml");
   std::ofstream(config) << chat_world("  - agent: t\n    COUNT: 6\n    BEHAVIOR: talker\n    CONTROLLER: " ASCARI_TEST_PLUGIN_DIR
                                       "/chatter_law.so\n    INITIAL: {x: 0, y: 0, theta: 0}\n",
-                                      "  DURATION: 1\n  RECORD_PERIOD: 0.01\n");
+                                      "  DURATION: 1\n  RECORD_PERIOD: 0.01\n  COMMUNICATION:\n  - plugin: drop\n    probability: 0.3\n"
+                                      "  - plugin: delay\n    mean: 0.03\n    jitter: 0.02\n");
   const std::string server = ASCARI_BIN_DIR "/ascari-server";
   const std::string threads_stats = test::temp_path("chat-threads.json"), processes_stats = test::temp_path("chat-processes.json");
   ASSERT_EQ(test::run({server, config, "--quiet", "--stats", threads_stats}).exit_code, 0);
@@ -143,8 +144,10 @@ TEST(Messaging, ProcessesExchangeMessagesLikeThreads) {
   auto threads = nlohmann::json::parse(test::read_file(threads_stats));
   auto processes = nlohmann::json::parse(test::read_file(processes_stats));
   EXPECT_EQ(threads["messages_sent"], 600);
-  EXPECT_EQ(threads["messages_delivered"], 99 * 6 * 5);
+  EXPECT_EQ(threads["messages_delivered"].get<int>() + threads["messages_dropped"].get<int>() + threads["messages_in_flight"].get<int>(),
+            600 * 5);
+  EXPECT_GT(threads["messages_dropped"], 600 * 5 * 0.2);
   for (const char* key : {"messages_sent", "messages_delivered", "messages_dropped", "messages_in_flight", "bytes_delivered",
-                          "agent_messages"})
+                          "agent_messages", "channel_stages", "message_delay"})
     EXPECT_EQ(threads[key], processes[key]) << key;
 }
