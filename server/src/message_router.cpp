@@ -22,6 +22,7 @@ MessageRouter::MessageRouter(const WorldConfig& world, const StateDatabase& data
     v.state_names = &database.state_names(i);
     v.radius = database.agent(i).area.radius;
     v.parameters = &database.agent(i).parameters;
+    xy_.emplace_back(state_index(*v.state_names, "x"), state_index(*v.state_names, "y"));
   }
 }
 
@@ -29,11 +30,11 @@ void MessageRouter::update_filters(const StateDatabase& database) {
   for (std::size_t i = 0; i < views_.size(); ++i) {
     AgentView& v = views_[i];
     v.state = database.state(i);
-    const std::size_t x = state_index(*v.state_names, "x"), y = state_index(*v.state_names, "y");
+    const auto [x, y] = xy_[i];
     v.x = x < v.state.size() ? v.state[x] : std::nan("");
     v.y = y < v.state.size() ? v.state[y] : std::nan("");
   }
-  const AgentStates states{database.time(), database.step(), views_};
+  const AgentStates states{database.time(), database.step(), views_, senders_};
   for (std::size_t k = 0; k < chain_.size(); ++k) {
     if (k == 0) {
       tables_[0].reset(views_.size());
@@ -53,8 +54,10 @@ void MessageRouter::drop(AgentId sender, std::size_t stage, std::string_view rea
 
 void MessageRouter::route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step,
                           double sent_at) {
-  const bool any = std::any_of(mailboxes.begin(), mailboxes.end(), [](const Mailbox& m) { return !m.outbox.empty(); });
-  if (!any) return;
+  senders_.clear();
+  for (std::size_t i = 0; i < mailboxes.size(); ++i)
+    if (!mailboxes[i].outbox.empty()) senders_.push_back(static_cast<AgentId>(i));
+  if (senders_.empty()) return;
   update_filters(database);
   for (std::size_t i = 0; i < mailboxes.size(); ++i) {
     for (wire::Outgoing& message : mailboxes[i].outbox) route_one(message, static_cast<AgentId>(i), sent_step, sent_at);

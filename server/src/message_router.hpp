@@ -71,6 +71,8 @@ private:
   const WorldConfig* world_;
   ChannelChain chain_;
   std::vector<AgentView> views_;
+  std::vector<std::pair<std::size_t, std::size_t>> xy_;  // per agent: indices of its x and y states
+  std::vector<AgentId> senders_;
   std::vector<FilterTable> tables_;  // cumulative: what stages 0..k let through
   std::map<std::uint64_t, std::vector<Pending>> pending_;  // by the step they become due
   std::vector<Candidate> candidates_;

@@ -78,9 +78,11 @@ struct World {
   std::vector<std::string> names;
   std::vector<std::vector<double>> states;
   std::vector<AgentView> views;
+  std::vector<AgentId> everyone;  // every agent sends
 
   explicit World(std::size_t n) : names(n), states(n, std::vector<double>(3, 0.0)), views(n) {
     for (std::size_t i = 0; i < n; ++i) {
+      everyone.push_back(static_cast<AgentId>(i));
       names[i] = "a" + std::to_string(i);
       views[i].name = &names[i];
       views[i].state_names = &state_names;
@@ -96,7 +98,7 @@ struct World {
     views[i].y = y;
     views[i].radius = radius;
   }
-  AgentStates snapshot(std::uint64_t step = 0) const { return {static_cast<double>(step) * 0.01, step, views}; }
+  AgentStates snapshot(std::uint64_t step = 0) const { return {static_cast<double>(step) * 0.01, step, views, everyone}; }
 };
 
 bool placed(const AgentView& v) { return std::isfinite(v.x) && std::isfinite(v.y); }

@@ -32,6 +32,7 @@
 #include <cereal/types/vector.hpp>
 
 #include <istream>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <string_view>
@@ -94,22 +95,29 @@ public:
   void send_to(const std::string& agent, const T& message) { send_to(std::span<const std::string>(&agent, 1), message); }
   void send_to(const std::vector<std::string>& agents, const T& message) { send_to(std::span<const std::string>(agents), message); }
   void send_to(std::span<const std::string> agents, const T& message) {
-    buffer_.clear();
+    encoder_->buffer.clear();
     {
-      detail::ByteSink sink(buffer_);
-      std::ostream stream(&sink);
-      cereal::BinaryOutputArchive archive(stream);
+      // A fresh archive per message (its shared-pointer table must not span messages); the
+      // stream under it is reused.
+      cereal::BinaryOutputArchive archive(encoder_->stream);
       archive(message);
     }
-    port_->send(id_, agents, buffer_);
+    port_->send(id_, agents, encoder_->buffer);
   }
   const std::string& topic() const { return topic_; }
 
 private:
+  // Built once: a std::ostream costs more to make than a small message to encode. On the
+  // heap, so that the sender stays movable.
+  struct Encoder {
+    std::vector<std::uint8_t> buffer;
+    detail::ByteSink sink{buffer};
+    std::ostream stream{&sink};
+  };
   MessagePort* port_;
   std::string topic_;
   std::uint32_t id_ = 0;
-  std::vector<std::uint8_t> buffer_;
+  std::unique_ptr<Encoder> encoder_ = std::make_unique<Encoder>();
 };
 
 template <class T>
@@ -123,14 +131,18 @@ public:
   // The messages delivered since the last call, oldest first.
   std::vector<Message<T>> receive() {
     std::vector<Message<T>> out;
-    for (const IncomingMessage& in : port_->take(id_)) {
+    const std::vector<IncomingMessage> incoming = port_->take(id_);
+    if (incoming.empty()) return out;
+    out.reserve(incoming.size());
+    if (!decoder_) decoder_ = std::make_unique<Decoder>();
+    for (const IncomingMessage& in : incoming) {
       Message<T>& m = out.emplace_back();
       m.sender = std::string(in.sender_name);
       m.sent_at = in.sent_at;
       m.delivered_at = in.delivered_at;
-      detail::ByteSource source(in.bytes);
-      std::istream stream(&source);
-      cereal::BinaryInputArchive archive(stream);
+      decoder_->source.reset(in.bytes);
+      decoder_->stream.clear();
+      cereal::BinaryInputArchive archive(decoder_->stream);  // fresh per message, like the sender's
       archive(m.data);
     }
     return out;
@@ -138,9 +150,16 @@ public:
   const std::string& topic() const { return topic_; }
 
 private:
+  // Built once, at the first message: a std::istream costs more to make than a small message
+  // to decode. On the heap, so that the receiver stays movable.
+  struct Decoder {
+    detail::ByteSource source;
+    std::istream stream{&source};
+  };
   MessagePort* port_;
   std::string topic_;
   std::uint32_t id_ = 0;
+  std::unique_ptr<Decoder> decoder_;
 };
 
 // A sender and a receiver on the same topic: what an agent usually wants.

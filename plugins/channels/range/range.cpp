@@ -229,10 +229,14 @@ public:
     const bool inverted = area == Area::receiver || area == Area::either || (area == Area::both && !unbounded_.empty());
     if (inverted) invert(n);
 
-    // Senders in grid order rather than id order: consecutive look-ups then touch the same
-    // few cells, which keeps them in cache (in id order, each one is a cache miss).
+    // Only this step's senders need their rows. They are taken in grid order rather than id
+    // order: consecutive look-ups then touch the same few cells, which keeps them in cache.
+    sending_.assign(n, 0);
+    for (AgentId s : states.senders)
+      if (s < n) sending_[s] = 1;
     for (const Grid::Entry& e : grid_.entries()) {
       const AgentId s = e.id;
+      if (!sending_[s]) continue;
       const bool bounded = std::isfinite(e.radius);
       switch (area) {
         case Area::sender:
@@ -273,6 +277,7 @@ private:
     near_.resize(n);  // a look-up's scratch: room for everyone
     list_.reserve(n);
     tmp_.reserve(n);
+    sending_.reserve(n);
     heard_start_.reserve(n + 1);
     heard_.reserve(4 * n);
     pairs_.reserve(4 * n);
@@ -381,6 +386,7 @@ private:
   std::vector<double> radii_;
   std::vector<AgentId> near_;  // scratch of size n for look-ups
   std::vector<AgentId> list_, tmp_;
+  std::vector<std::uint8_t> sending_;  // per agent: it sends this step
   std::vector<std::uint32_t> heard_start_;
   std::vector<AgentId> heard_;
   std::vector<Pair> pairs_;

@@ -44,6 +44,9 @@ struct AgentStates {
   double time = 0;
   std::uint64_t step = 0;
   std::span<const AgentView> agents;
+  // The agents that send this step, ascending: only their rows of the FilterTable are read,
+  // so a stage may skip everyone else.
+  std::span<const AgentId> senders;
 };
 
 // Who may hear whom this step, per sender: everyone (the default) or a sorted list. A stage

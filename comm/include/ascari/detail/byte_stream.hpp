@@ -29,7 +29,9 @@ private:
 
 class ByteSource : public std::streambuf {
 public:
-  explicit ByteSource(std::span<const std::uint8_t> in) {
+  ByteSource() = default;
+  explicit ByteSource(std::span<const std::uint8_t> in) { reset(in); }
+  void reset(std::span<const std::uint8_t> in) {
     char* begin = const_cast<char*>(reinterpret_cast<const char*>(in.data()));
     setg(begin, begin, begin + in.size());
   }
