@@ -17,3 +17,10 @@ add_dependencies(bench_engine go_to_goal unicycle)
 # state frame and one command frame per step over plain blocking TCP sockets (no Asio, no engine).
 add_executable(bench_lockstep_raw bench_lockstep_raw.cpp)
 target_link_libraries(bench_lockstep_raw PRIVATE ascari_comm fmt::fmt)
+
+# Communication at scale: 10,000 beacons with range (real-time factor, deliveries/s), the
+# start-up of that world, and ns per delivery as N grows at constant density.
+add_executable(bench_beacons bench_beacons.cpp)
+target_link_libraries(bench_beacons PRIVATE ascari_server fmt::fmt)
+target_compile_definitions(bench_beacons PRIVATE ASCARI_PLUGIN_DIR="${ASCARI_PLUGIN_OUTPUT_DIRECTORY}")
+add_dependencies(bench_beacons beacon range drop delay)
