@@ -1,0 +1,275 @@
+// Communication at scale (issue 4, section 7), printed one figure per line:
+//   rtf      10,000 beacons (unicycles, beacon every 0.1 s, offsets spread over the period)
+//            at random in 1 km x 1 km, COMMUNICATION_AREA circle(10), COMMUNICATION [range],
+//            TIME_STEP 0.01: real-time factor and deliveries/s with 1 and 2 engine threads;
+//            the same with every beacon sending in the same step (no offsets); and, for
+//            reference, the same beacons never sending (1 thread)
+//   startup  that world: seconds from config text to the first step done (parse_world +
+//            PluginLoader + Engine construction + one step), and each part
+//   cost     ns of wall time per delivered message (whole steps / deliveries) for N = 300,
+//            1000, 3000, 10000 at constant density (side 1 km * sqrt(N / 10000)), with
+//            [range] and with [range, drop 0.1, delay 0.05]; 1 thread. Also the messaging
+//            part alone: the same minus the step time of the world with silent beacons
+// Usage: bench_beacons [SECONDS per measurement, default 2] [RUNS, default 1] [PARTS, default
+//        rtf,startup,cost; for profiling, spread1 and sync1 are only the offsets-spread or the
+//        all-in-one-step case of rtf on 1 thread, cost:N only
+//        [range] and chain:N only [range, drop, delay] at N = 300, 1000, 3000 or 10000]
+// With RUNS > 1 every run makes all its parts in turn, then the medians (min-max) over the
+// runs are printed. BENCH_WAIT_IDLE=1 waits before each run until the CPUs were >= 90% idle
+// over 3 s (at most 5 minutes), as bench_processes.sh does.
+#include "engine.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+using namespace ascari;
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+// N beacons at rand positions in a SIDE x SIDE square (metres), broadcasting every 0.1 s from
+// `offset` on: with spread (0.1*i/N) a tenth of them send at each step, with none (0) all send
+// at the steps k = 0, 10, 20, ..., with silent (far beyond any run) none sends. They drive slow
+// circles (v 1 m/s, w 0.1 rad/s, radius 10 m), so the positions the range stage sees change at
+// every step.
+const std::string spread = "'0.1*i/N'", none = "0", silent = "1000000";
+std::string beacon_world(std::size_t agents, double side, const std::string& offset, const std::string& communication) {
+  std::string text = fmt::format(R"(
+WORLD:
+  TIME_STEP: 0.01
+  SEED: 1
+  N: {}
+  SIDE: {}
+  BEHAVIORS:
+  - name: unicycle
+    states: [x, y, theta]
+    control_commands: [v, w]
+    DYNAMIC_MAP: {{x: 'v*cos(theta)', y: 'v*sin(theta)', theta: 'w'}}
+  AGENTS:
+  - agent: b
+    COUNT: N
+    BEHAVIOR: unicycle
+    CONTROLLER: beacon
+    COMMUNICATION_AREA: circle(10)
+    INITIAL: {{x: 'rand(0, SIDE)', y: 'rand(0, SIDE)', theta: 'rand(-pi, pi)'}}
+    period: 0.1
+    v: 1
+    w: 0.1
+    offset: {}
+  COMMUNICATION:
+)",
+                                 agents, side, offset);
+  text += communication;
+  return text;
+}
+
+const std::string range_only = "  - plugin: range\n";
+const std::string range_drop_delay = R"(  - plugin: range
+  - plugin: drop
+    probability: 0.1
+  - plugin: delay
+    mean: 0.05
+)";
+
+struct Rate {
+  double rtf = 0;                // simulated seconds per wall second
+  double deliveries_per_s = 0;   // per wall second
+  double messages_per_s = 0;     // broadcasts per wall second
+  double ns_per_delivery = 0;    // wall time of the steps / deliveries in them
+  double us_per_step = 0;
+  double deliveries_per_message = 0;
+};
+
+// Runs whole broadcast periods (10 steps) after a warm-up of two periods until `seconds` of
+// wall time have passed.
+Rate measure(const std::string& text, unsigned threads, double seconds) {
+  const WorldConfig world = parse_world(text, "beacons.yaml", {});
+  PluginLoader plugins({ASCARI_PLUGIN_DIR});
+  Engine engine(world, plugins, threads);
+  for (int k = 0; k < 20; ++k) engine.step();
+  const MessageStats& s = engine.message_stats();
+  const std::uint64_t sent0 = s.sent, delivered0 = s.delivered;
+  std::uint64_t steps = 0;
+  const auto start = Clock::now();
+  double elapsed = 0;
+  while (elapsed < seconds) {
+    for (int k = 0; k < 10; ++k) engine.step();
+    steps += 10;
+    elapsed = since(start);
+  }
+  const auto sent = static_cast<double>(s.sent - sent0), delivered = static_cast<double>(s.delivered - delivered0);
+  Rate r;
+  r.rtf = static_cast<double>(steps) * world.time_step / elapsed;
+  r.deliveries_per_s = delivered / elapsed;
+  r.messages_per_s = sent / elapsed;
+  r.ns_per_delivery = delivered > 0 ? elapsed * 1e9 / delivered : 0;
+  r.us_per_step = elapsed * 1e6 / static_cast<double>(steps);
+  r.deliveries_per_message = sent > 0 ? delivered / sent : 0;
+  return r;
+}
+
+// Figures of every run, in the order first printed, for the summary.
+struct Figures {
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<double>> values;
+  std::map<std::string, std::string> format;  // fmt format of one value, with its unit
+
+  void add(const std::string& name, double value, const std::string& fmt_with_unit) {
+    if (!values.count(name)) {
+      order.push_back(name);
+      format[name] = fmt_with_unit;
+    }
+    values[name].push_back(value);
+    fmt::print("{}: {}\n", name, fmt::format(fmt::runtime(fmt_with_unit), value));
+    std::fflush(stdout);
+  }
+};
+
+std::string median_range(std::vector<double> v, const std::string& f) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  const double m = n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+  if (n == 1) return fmt::format(fmt::runtime(f), m);
+  // The unit once, after the range: format the bounds without it.
+  const std::string number = f.substr(0, f.find('}') + 1), unit = f.substr(f.find('}') + 1);
+  return fmt::format(fmt::runtime(number), m) + " (" + fmt::format(fmt::runtime(number), v.front()) + "-" +
+         fmt::format(fmt::runtime(number), v.back()) + ")" + unit;
+}
+
+// Until the machine was >= 90% idle over 3 s, or 5 minutes have passed.
+void wait_idle() {
+  auto read = [](std::uint64_t& total, std::uint64_t& idle) {
+    std::ifstream stat("/proc/stat");
+    std::string cpu;
+    stat >> cpu;
+    std::uint64_t v[8] = {};
+    for (auto& x : v) stat >> x;
+    total = 0;
+    for (auto x : v) total += x;
+    idle = v[3];
+  };
+  for (int n = 0; n < 100; ++n) {
+    std::uint64_t t0, i0, t1, i1;
+    read(t0, i0);
+    std::this_thread::sleep_for(std::chrono::seconds(3));
+    read(t1, i1);
+    if ((i1 - i0) * 100 >= 90 * (t1 - t0)) return;
+  }
+  fmt::print(stderr, "bench_beacons: the machine stayed busy; measuring anyway\n");
+}
+
+void startup(Figures& f) {
+  const std::string text = beacon_world(10000, 1000, spread, range_only);
+  const auto t0 = Clock::now();
+  const WorldConfig world = parse_world(text, "beacons.yaml", {});
+  const auto t1 = Clock::now();
+  PluginLoader plugins({ASCARI_PLUGIN_DIR});
+  Engine engine(world, plugins, 1);
+  const auto t2 = Clock::now();
+  engine.step();
+  const auto t3 = Clock::now();
+  using S = std::chrono::duration<double>;
+  f.add("startup 10000 beacons: config text to first step done (target <= 2 s)", S(t3 - t0).count(), "{:.3f} s");
+  f.add("startup 10000 beacons: parse_world", S(t1 - t0).count(), "{:.3f} s");
+  f.add("startup 10000 beacons: PluginLoader + Engine construction", S(t2 - t1).count(), "{:.3f} s");
+  f.add("startup 10000 beacons: first step", S(t3 - t2).count(), "{:.4f} s");
+}
+
+// only_offset: just that case, on 1 thread (for profiling).
+void real_time(Figures& f, double seconds, const std::string* only_offset = nullptr) {
+  for (const std::string& offset : {spread, none, silent}) {
+    if (only_offset && offset != *only_offset) continue;
+    const std::string text = beacon_world(10000, 1000, offset, range_only);
+    const char* which = offset == spread ? "offsets spread" : offset == none ? "all in one step" : "silent (reference: no messages)";
+    for (unsigned threads : {1u, 2u}) {
+      if ((only_offset || offset == silent) && threads > 1) break;
+      const Rate r = measure(text, threads, seconds);
+      const std::string name = fmt::format("10000 beacons, {}, {} thread{}", which, threads, threads == 1 ? "" : "s");
+      if (offset == silent) {
+        f.add(name + ": real-time factor", r.rtf, "{:.2f}x");
+        f.add(name + ": time per step", r.us_per_step, "{:.0f} us");
+        continue;
+      }
+      f.add(name + ": real-time factor (target >= 10x)", r.rtf, "{:.2f}x");
+      f.add(name + ": deliveries/s", r.deliveries_per_s / 1e6, "{:.3f} M/s");
+      f.add(name + ": broadcasts/s", r.messages_per_s / 1e3, "{:.1f} k/s");
+      f.add(name + ": time per step", r.us_per_step, "{:.0f} us");
+      f.add(name + ": deliveries per broadcast", r.deliveries_per_message, "{:.2f}");
+    }
+  }
+}
+
+// only: 0 for every N and both chains, else just that N with [range] (or with the longer chain
+// when only_chain). Besides the whole step
+// per delivery, the messaging part alone: the step time minus that of the same world with
+// silent beacons (measured once per N), per delivery.
+void cost(Figures& f, double seconds, std::size_t only = 0, bool only_chain = false) {
+  std::map<std::size_t, double> silent_us;  // per N: time per step without messages
+  for (const auto& [chain, chain_name] : {std::pair{range_only, "[range]"}, std::pair{range_drop_delay, "[range, drop 0.1, delay 0.05]"}}) {
+    if (only && (chain == range_only) == only_chain) continue;
+    for (std::size_t n : {300, 1000, 3000, 10000}) {
+      if (only && n != only) continue;
+      const double side = 1000 * std::sqrt(static_cast<double>(n) / 10000);
+      if (!silent_us.count(n)) {
+        silent_us[n] = measure(beacon_world(n, side, silent, chain), 1, seconds).us_per_step;
+        f.add(fmt::format("cost N={} ({:.0f} m side), silent beacons: time per step", n, side), silent_us[n], "{:.1f} us");
+      }
+      const Rate r = measure(beacon_world(n, side, spread, chain), 1, seconds);
+      const std::string name = fmt::format("cost {} N={} ({:.0f} m side)", chain_name, n, side);
+      const double deliveries_per_step = r.deliveries_per_s * r.us_per_step * 1e-6;
+      f.add(name + ": wall time per delivery", r.ns_per_delivery, "{:.0f} ns");
+      f.add(name + ": messaging time per delivery (minus silent)", (r.us_per_step - silent_us[n]) * 1e3 / deliveries_per_step, "{:.0f} ns");
+      f.add(name + ": deliveries per broadcast", r.deliveries_per_message, "{:.2f}");
+      f.add(name + ": real-time factor", r.rtf, "{:.1f}x");
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const double seconds = argc > 1 ? std::atof(argv[1]) : 2.0;
+  const int runs = argc > 2 ? std::max(1, std::atoi(argv[2])) : 1;
+  const std::string parts = argc > 3 ? argv[3] : "rtf,startup,cost";
+  auto wants = [&](const char* part) {
+    std::stringstream list(parts);
+    std::string p;
+    while (std::getline(list, p, ','))
+      if (p == part) return true;
+    return false;
+  };
+  const bool wait = std::getenv("BENCH_WAIT_IDLE") && std::string(std::getenv("BENCH_WAIT_IDLE")) == "1";
+  Figures f;
+  for (int run = 1; run <= runs; ++run) {
+    if (wait) wait_idle();
+    if (runs > 1) fmt::print("run {}\n", run);
+    // Start-up first, while no plugin of the run has been loaded yet.
+    if (wants("startup")) startup(f);
+    if (wants("rtf")) real_time(f, seconds);
+    if (wants("cost")) cost(f, seconds);
+    if (wants("spread1")) real_time(f, seconds, &spread);
+    if (wants("sync1")) real_time(f, seconds, &none);
+    // cost:N and chain:N, only [range] or only [range, drop, delay] at that N (for profiling).
+    for (std::size_t n : {300, 1000, 3000, 10000}) {
+      if (wants(fmt::format("cost:{}", n).c_str())) cost(f, seconds, n, false);
+      if (wants(fmt::format("chain:{}", n).c_str())) cost(f, seconds, n, true);
+    }
+  }
+  if (runs > 1) {
+    fmt::print("\nmedians over {} runs (min-max):\n", runs);
+    for (const std::string& name : f.order) fmt::print("{}: {}\n", name, median_range(f.values[name], f.format[name]));
+  }
+}
