@@ -43,6 +43,7 @@ namespace ascari {
 template <class T>
 struct Message {
   std::string sender;
+  std::uint32_t sender_id = 0;  // the sender's index among the world's agents (0 .. N-1)
   double sent_at = 0;
   double delivered_at = 0;
   T data;
@@ -138,6 +139,7 @@ public:
     for (const IncomingMessage& in : incoming) {
       Message<T>& m = out.emplace_back();
       m.sender = std::string(in.sender_name);
+      m.sender_id = in.sender;
       m.sent_at = in.sent_at;
       m.delivered_at = in.delivered_at;
       decoder_->source.reset(in.bytes);

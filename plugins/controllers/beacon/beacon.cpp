@@ -108,14 +108,15 @@ public:
 
     channel_ = std::make_unique<ascari::Transceiver<BeaconMessage>>(agent, parameters_.topic);
     message_.padding.assign(parameters_.payload, 0xa5);
-    next_counter_.reserve(64);
     reset();
   }
 
   void control(ascari::ControlStep& step) override {
     for (const ascari::Message<BeaconMessage>& m : channel_->receive()) {
       ++heard_;
-      auto [it, first] = next_counter_.try_emplace(m.sender, 0);
+      // Keyed by sender id: a map keyed by name (hashing and comparing strings) was most of
+      // this law's cost.
+      auto [it, first] = next_counter_.try_emplace(m.sender_id, 0);
       if (m.data.counter != it->second) ++gaps_;
       it->second = m.data.counter + 1;
     }
@@ -165,7 +166,7 @@ private:
   BeaconMessage message_;
   double next_send_ = 0;
   std::uint64_t sent_ = 0, heard_ = 0, gaps_ = 0;
-  std::unordered_map<std::string, std::uint64_t> next_counter_;  // per sender: the counter expected next
+  std::unordered_map<std::uint32_t, std::uint64_t> next_counter_;  // per sender id: the counter expected next
 };
 
 }  // namespace
