@@ -21,18 +21,9 @@ build=${1:-build}
 runs=${2:-3}
 scale=${BENCH_SCALE:-1}
 bin=$build/bin
-for exe in ascari-server ascari-agent; do
-  [[ -x $bin/$exe ]] || { echo "bench_messages_processes.sh: $bin/$exe not found (build first, or pass the build dir)" >&2; exit 2; }
-done
-
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/ascari-bench-messages.XXXXXX")
-pids=()
-cleanup() {
-  for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
-trap 'exit 130' INT TERM
+bench=bench_messages_processes.sh
+# shellcheck source=bench/process_bench.sh
+source "$(dirname "$0")/process_bench.sh"
 
 # world OFFSET: 30 beacons broadcasting every step from OFFSET (s) on; agents b_0 ... b_29,
 # every control law in an agent process unless --process-agents says otherwise.
@@ -66,62 +57,28 @@ EOF
 world 0 >"$tmp/p.yaml"
 world 1000000 >"$tmp/s.yaml"
 cp "$tmp/p.yaml" "$tmp/t.yaml"
-agents=30
 
 # run_case NAME PROCESSES DURATION: runs a case, sets steps, wall, sent, delivered from its stats.
 run_case() {
   local name=$1 processes=$2 duration=$3
-  local config=$tmp/$name.yaml port_file=$tmp/$name.port stats=$tmp/$name.json log=$tmp/$name.log
-  rm -f "$port_file" "$stats"
   if [[ $processes == 0 ]]; then
-    "$bin/ascari-server" "$config" --process-agents none --threads 1 --quiet --stats "$stats" --duration "$duration" 2>"$log" ||
-      { echo "bench_messages_processes.sh: $name: the server failed" >&2; cat "$log" >&2; exit 1; }
+    "$bin/ascari-server" "$tmp/$name.yaml" --process-agents none --threads 1 --quiet --stats "$tmp/$name.json" \
+      --duration "$duration" 2>"$tmp/$name.log" ||
+      { echo "$bench: $name: the server failed" >&2; cat "$tmp/$name.log" >&2; exit 1; }
   else
-    # The server logs every connection even with --quiet: keep it for when something fails.
-    "$bin/ascari-server" "$config" --port 0 --port-file "$port_file" --process-agents all --quiet \
-      --stats "$stats" --duration "$duration" 2>"$log" &
-    local server=$!
-    pids=("$server")
-    local waited=0
-    until [[ -s $port_file ]]; do
-      sleep 0.05
-      waited=$((waited + 1))
-      ((waited < 400)) || { echo "bench_messages_processes.sh: $name: the server wrote no port file" >&2; cat "$log" >&2; exit 1; }
-    done
-    local port i
-    port=$(<"$port_file")
-    for ((i = 0; i < processes; ++i)); do
-      "$bin/ascari-agent" "$config" --agent "b_$i" --server "127.0.0.1:$port" --quiet 2>>"$log" &
-      pids+=($!)
-    done
-    wait "$server" || { echo "bench_messages_processes.sh: $name: the server failed" >&2; cat "$log" >&2; exit 1; }
-    for pid in "${pids[@]:1}"; do wait "$pid" || true; done
-    pids=()
+    local groups=() i
+    for ((i = 0; i < processes; ++i)); do groups+=("b_$i"); done
+    run_processes "$name" "$duration" "${groups[@]}"
   fi
-  read -r steps wall sent delivered < <(jq -r '"\(.steps) \(.wall_time) \(.messages_sent) \(.messages_delivered)"' "$stats")
+  read -r steps wall sent delivered < <(jq -r '"\(.steps) \(.wall_time) \(.messages_sent) \(.messages_delivered)"' "$tmp/$name.json")
 }
 
-# Simulated durations: a few seconds of wall time each on a 2-core machine.
-dur() { awk -v d="$1" -v s="$scale" 'BEGIN { print d * s }'; }
 cases=(
   # name processes duration  description
   "p     30        $(dur 3)  30 beacons in 30 processes, a broadcast each every step"
   "s     30        $(dur 3)  30 silent beacons in 30 processes (no messages)"
   "t     0         $(dur 30) 30 beacons in the server (1 thread), a broadcast each every step"
 )
-
-# Until the machine was >= 90% idle over 3 s, or 5 minutes have passed.
-wait_idle() {
-  local n _ a b c d e f g h t1 i1
-  for ((n = 0; n < 100; ++n)); do
-    read -r _ a b c d e f g h _ </proc/stat
-    t1=$((a + b + c + d + e + f + g + h)) i1=$d
-    sleep 3
-    read -r _ a b c d e f g h _ </proc/stat
-    (((d - i1) * 100 >= 90 * (a + b + c + d + e + f + g + h - t1))) && return 0
-  done
-  echo "bench_messages_processes.sh: the machine stayed busy; measuring anyway" >&2
-}
 
 declare -A msg_rate del_rate step_rate rtf_of
 for ((run = 1; run <= runs; ++run)); do

@@ -24,14 +24,9 @@ for exe in ascari-server ascari-agent bench_lockstep_raw; do
   [[ -x $bin/$exe ]] || { echo "bench_processes.sh: $bin/$exe not found (build first, or pass the build dir)" >&2; exit 2; }
 done
 
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/ascari-bench-processes.XXXXXX")
-pids=()
-cleanup() {
-  for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
-trap 'exit 130' INT TERM
+bench=bench_processes.sh
+# shellcheck source=bench/process_bench.sh
+source "$(dirname "$0")/process_bench.sh"
 
 # world N CONTROL_PERIOD: N unicycles on a ring of radius 50 m driving to the opposite side
 # with go_to_goal, every control law in an agent process; agents are robot_0 ... robot_{N-1}.
@@ -66,36 +61,16 @@ world 10 0.001 >"$tmp/m10.yaml"
 # run_case NAME AGENTS PER_PROCESS DURATION: runs a case, sets steps and wall from its stats.
 run_case() {
   local name=$1 agents=$2 per=$3 duration=$4
-  local config=$tmp/$name.yaml port_file=$tmp/$name.port stats=$tmp/$name.json log=$tmp/$name.log
-  rm -f "$port_file" "$stats"
-  # The server logs every connection even with --quiet: keep it for when something fails.
-  "$bin/ascari-server" "$config" --port 0 --port-file "$port_file" --process-agents all --quiet \
-    --stats "$stats" --duration "$duration" 2>"$log" &
-  local server=$!
-  pids=("$server")
-  local waited=0
-  until [[ -s $port_file ]]; do
-    sleep 0.05
-    waited=$((waited + 1))
-    ((waited < 400)) || { echo "bench_processes.sh: $name: the server wrote no port file" >&2; cat "$log" >&2; exit 1; }
-  done
-  local port
-  port=$(<"$port_file")
-  local first names i
+  local groups=() first i names
   for ((first = 0; first < agents; first += per)); do
     names=robot_$first
     for ((i = first + 1; i < first + per && i < agents; ++i)); do names+=,robot_$i; done
-    "$bin/ascari-agent" "$config" --agent "$names" --server "127.0.0.1:$port" --quiet 2>>"$log" &
-    pids+=($!)
+    groups+=("$names")
   done
-  wait "$server" || { echo "bench_processes.sh: $name: the server failed" >&2; cat "$log" >&2; exit 1; }
-  for pid in "${pids[@]:1}"; do wait "$pid" || true; done
-  pids=()
-  read -r steps wall < <(jq -r '"\(.steps) \(.wall_time)"' "$stats")
+  run_processes "$name" "$duration" "${groups[@]}"
+  read -r steps wall < <(jq -r '"\(.steps) \(.wall_time)"' "$tmp/$name.json")
 }
 
-# Simulated durations: a few seconds of wall time each on a 2-core machine.
-dur() { awk -v d="$1" -v s="$scale" 'BEGIN { print d * s }'; }
 cases=(
   # name  agents per-process control-every duration  description
   "a      30     1           1             $(dur 3)  30 agents in 30 processes, control every step"
@@ -103,19 +78,6 @@ cases=(
   "m300   300    30          1             $(dur 8)  300 agents in 10 processes (30 per process), control every step"
   "m10    10     1           1             $(dur 10) 10 agents in 10 processes, control every step"
 )
-
-# Until the machine was >= 90% idle over 3 s, or 5 minutes have passed.
-wait_idle() {
-  local n _ a b c d e f g h t1 i1
-  for ((n = 0; n < 100; ++n)); do
-    read -r _ a b c d e f g h _ </proc/stat
-    t1=$((a + b + c + d + e + f + g + h)) i1=$d
-    sleep 3
-    read -r _ a b c d e f g h _ </proc/stat
-    (((d - i1) * 100 >= 90 * (a + b + c + d + e + f + g + h - t1))) && return 0
-  done
-  echo "bench_processes.sh: the machine stayed busy; measuring anyway" >&2
-}
 
 declare -A control_rate step_rate rtf_of
 raw_rates=()
