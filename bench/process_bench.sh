@@ -1,3 +1,4 @@
+# shellcheck shell=bash disable=SC2154  # bench, bin and scale are set by the script that sources this
 # Shared by the process benchmarks (sourced, not run): a scratch folder with cleanup, running a
 # server and its agent processes, scaled durations, and waiting for an idle machine.
 # Needs: $bench (the script's name, for messages), $bin (the build's bin folder), $scale.
