@@ -1,6 +1,7 @@
 #include "agent_cli.hpp"
 
 #include "agent_process.hpp"
+#include "name_list.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -11,17 +12,6 @@
 namespace ascari {
 
 namespace {
-
-std::vector<std::string> split(const std::string& list, char separator) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= list.size()) {
-    const std::size_t end = std::min(list.find(separator, start), list.size());
-    if (end > start) out.push_back(list.substr(start, end - start));
-    start = end + 1;
-  }
-  return out;
-}
 
 // "host:port", "host" or ":port"; [v6]:port too.
 void parse_server(const std::string& text, AgentProcessOptions& options) {
@@ -75,7 +65,7 @@ int agent_main(int argc, char** argv) {
   const std::string prefix = "ascari-agent " + agents + ": ";
   std::signal(SIGPIPE, SIG_IGN);  // a vanished server is an error to report, not a silent death
   try {
-    AgentProcess process(config, split(agents, ','), options, [&](const std::string& line) {
+    AgentProcess process(config, split_list(agents, ','), options, [&](const std::string& line) {
       if (!quiet) std::cerr << prefix << line << "\n";
     });
     process.run();

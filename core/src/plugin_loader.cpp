@@ -1,5 +1,7 @@
 #include "plugin_loader.hpp"
 
+#include "name_list.hpp"
+
 #include <dlfcn.h>
 #include <unistd.h>
 
@@ -57,15 +59,8 @@ PluginLibrary::~PluginLibrary() {
 std::vector<fs::path> default_plugin_path(const fs::path& config_directory) {
   std::vector<fs::path> out;
   if (!config_directory.empty()) out.push_back(config_directory);
-  if (const char* env = std::getenv("ASCARI_PLUGIN_PATH")) {
-    std::string list = env;
-    std::size_t start = 0;
-    while (start <= list.size()) {
-      const std::size_t end = std::min(list.find(':', start), list.size());
-      if (end > start) out.emplace_back(list.substr(start, end - start));
-      start = end + 1;
-    }
-  }
+  if (const char* env = std::getenv("ASCARI_PLUGIN_PATH"))
+    for (const std::string& dir : split_list(env, ':')) out.emplace_back(dir);
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) out.push_back(exe.parent_path().parent_path() / ASCARI_PLUGIN_SUBDIR);

@@ -84,6 +84,10 @@ struct LoadOverrides {
   std::optional<std::uint64_t> seed;  // replaces SEED (it drives rand() in INITIAL and parameters)
 };
 
+// Which agents run in agent processes: the config's PROCESS, or an override "all", "none" or
+// "NAME,NAME,..." (--process-agents); throws std::invalid_argument for a name the world lacks.
+std::vector<bool> process_agents(const WorldConfig& world, const std::string& override_list);
+
 // Both throw ConfigError naming file:line:column.
 WorldConfig load_world_file(const std::filesystem::path& file, const LoadOverrides& overrides = {});
 WorldConfig parse_world(const std::string& yaml_text, const std::string& file_label,

@@ -2,6 +2,7 @@
 // everything that is wrong. Accepts the paper's printed layout (a list whose item holds
 // `WORLD:` with empty value beside BEHAVIORS, DYNAMIC_MAP and AGENTS) and the nested one
 // (`WORLD:` a mapping holding them).
+#include "name_list.hpp"
 #include "random.hpp"
 #include "world.hpp"
 
@@ -816,6 +817,19 @@ private:
 
 std::uint64_t WorldConfig::steps_for(double seconds) const {
   return static_cast<std::uint64_t>(std::llround(seconds / time_step));
+}
+
+std::vector<bool> process_agents(const WorldConfig& world, const std::string& override_list) {
+  std::vector<bool> remote;
+  for (const AgentConfig& a : world.agents) remote.push_back(a.process && override_list.empty());
+  if (override_list.empty() || override_list == "none") return remote;
+  if (override_list == "all") return std::vector<bool>(world.agents.size(), true);
+  for (const std::string& name : split_list(override_list, ',')) {
+    const auto a = std::find_if(world.agents.begin(), world.agents.end(), [&](const AgentConfig& c) { return c.name == name; });
+    if (a == world.agents.end()) throw std::invalid_argument("no agent '" + name + "' in " + world.file);
+    remote[static_cast<std::size_t>(a - world.agents.begin())] = true;
+  }
+  return remote;
 }
 
 std::vector<std::string> WorldConfig::all_state_names() const {

@@ -140,13 +140,14 @@ int launch_main(int argc, char** argv) {
   std::vector<std::string> agents;
   try {
     const WorldConfig world = load_world_file(config);
-    const std::string chosen = flag_value(server_flags, "--process-agents");
-    for (const AgentConfig& a : world.agents) {
-      const bool listed = chosen == "all" || (chosen.empty() ? a.process : ("," + chosen + ",").find("," + a.name + ",") != std::string::npos);
-      if (listed && chosen != "none") agents.push_back(a.name);
-    }
+    const std::vector<bool> remote = process_agents(world, flag_value(server_flags, "--process-agents"));
+    for (std::size_t i = 0; i < world.agents.size(); ++i)
+      if (remote[i]) agents.push_back(world.agents[i].name);
   } catch (const ConfigError& e) {
     std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "ascari-launch: --process-agents: " << e.what() << "\n";
     return 2;
   }
 

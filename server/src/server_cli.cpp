@@ -77,25 +77,12 @@ double parse_rtf(const std::string& text) {
   return x;
 }
 
-// Which agents run in agent processes: the config's PROCESS, or --process-agents all|none|NAME,...
 std::vector<bool> remote_agents(const WorldConfig& world, const std::string& override_list) {
-  std::vector<bool> remote;
-  for (const AgentConfig& a : world.agents) remote.push_back(a.process);
-  if (override_list.empty()) return remote;
-  if (override_list == "all" || override_list == "none") return std::vector<bool>(world.agents.size(), override_list == "all");
-  std::fill(remote.begin(), remote.end(), false);
-  std::size_t start = 0;
-  while (start <= override_list.size()) {
-    const std::size_t end = std::min(override_list.find(',', start), override_list.size());
-    const std::string name = override_list.substr(start, end - start);
-    if (!name.empty()) {
-      const auto a = std::find_if(world.agents.begin(), world.agents.end(), [&](const AgentConfig& c) { return c.name == name; });
-      if (a == world.agents.end()) throw CLI::ValidationError("--process-agents", "no agent '" + name + "' in " + world.file);
-      remote[static_cast<std::size_t>(a - world.agents.begin())] = true;
-    }
-    start = end + 1;
+  try {
+    return process_agents(world, override_list);
+  } catch (const std::invalid_argument& e) {
+    throw CLI::ValidationError("--process-agents", e.what());
   }
-  return remote;
 }
 
 NetworkOptions network_options(const Flags& flags, const WorldConfig& world) {
