@@ -49,7 +49,9 @@ void MessageRouter::drop(AgentId sender, std::size_t stage, std::string_view rea
   stats_.dropped += pairs;
   stats_.agents[sender].dropped += pairs;
   stats_.stages[stage].dropped += pairs;
-  stats_.stages[stage].reasons[std::string(reason)] += pairs;
+  auto& reasons = stats_.stages[stage].reasons;
+  const auto known = reasons.find(reason);
+  (known != reasons.end() ? known->second : reasons[std::string(reason)]) += pairs;
 }
 
 void MessageRouter::route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step,

@@ -27,7 +27,7 @@ struct AgentMessageStats {
 struct StageStats {
   std::string plugin;
   std::uint64_t dropped = 0;
-  std::map<std::string, std::uint64_t> reasons;
+  std::map<std::string, std::uint64_t, std::less<>> reasons;  // transparent: counted without a string per drop
 };
 
 struct MessageStats {
