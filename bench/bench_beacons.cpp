@@ -11,8 +11,8 @@
 //            [range] and with [range, drop 0.1, delay 0.05]; 1 thread. Also the messaging
 //            part alone: the same minus the step time of the world with silent beacons
 // Usage: bench_beacons [SECONDS per measurement, default 2] [RUNS, default 1] [PARTS, default
-//        rtf,startup,cost; for profiling, spread1 and sync1 are only the offsets-spread or the
-//        all-in-one-step case of rtf on 1 thread, cost:N only
+//        rtf,startup,cost; for profiling, spreadT, syncT and silentT are only the offsets-spread,
+//        the all-in-one-step or the silent case of rtf on T = 1 or 2 threads, cost:N only
 //        [range] and chain:N only [range, drop, delay] at N = 300, 1000, 3000 or 10000]
 // With RUNS > 1 every run makes all its parts in turn, then the medians (min-max) over the
 // runs are printed. BENCH_WAIT_IDLE=1 waits before each run until the CPUs were >= 90% idle
@@ -93,20 +93,26 @@ struct Rate {
   double deliveries_per_message = 0;
 };
 
-// Runs whole broadcast periods (10 steps) after a warm-up of two periods until `seconds` of
-// wall time have passed.
+// Whole broadcast periods (10 steps). Not inlined, so that a profiler can be told to count only
+// the measured steps: valgrind --tool=callgrind --toggle-collect='*run_periods*' ...
+[[gnu::noinline]] void run_periods(Engine& engine, int periods) {
+  for (int k = 0; k < 10 * periods; ++k) engine.step();
+}
+
+// Runs whole broadcast periods after a warm-up of two periods until `seconds` of wall time
+// have passed.
 Rate measure(const std::string& text, unsigned threads, double seconds) {
   const WorldConfig world = parse_world(text, "beacons.yaml", {});
   PluginLoader plugins({ASCARI_PLUGIN_DIR});
   Engine engine(world, plugins, threads);
-  for (int k = 0; k < 20; ++k) engine.step();
+  for (int k = 0; k < 20; ++k) engine.step();  // warm-up, outside run_periods()
   const MessageStats& s = engine.message_stats();
   const std::uint64_t sent0 = s.sent, delivered0 = s.delivered;
   std::uint64_t steps = 0;
   const auto start = Clock::now();
   double elapsed = 0;
   while (elapsed < seconds) {
-    for (int k = 0; k < 10; ++k) engine.step();
+    run_periods(engine, 1);
     steps += 10;
     elapsed = since(start);
   }
@@ -188,14 +194,14 @@ void startup(Figures& f) {
   f.add("startup 10000 beacons: first step", S(t3 - t2).count(), "{:.4f} s");
 }
 
-// only_offset: just that case, on 1 thread (for profiling).
-void real_time(Figures& f, double seconds, const std::string* only_offset = nullptr) {
+// only_offset: just that case, on only_threads threads (for profiling).
+void real_time(Figures& f, double seconds, const std::string* only_offset = nullptr, unsigned only_threads = 0) {
   for (const std::string& offset : {spread, none, silent}) {
     if (only_offset && offset != *only_offset) continue;
     const std::string text = beacon_world(10000, 1000, offset, range_only);
     const char* which = offset == spread ? "offsets spread" : offset == none ? "all in one step" : "silent (reference: no messages)";
     for (unsigned threads : {1u, 2u}) {
-      if ((only_offset || offset == silent) && threads > 1) break;
+      if (only_offset ? threads != only_threads : offset == silent && threads > 1) continue;
       const Rate r = measure(text, threads, seconds);
       const std::string name = fmt::format("10000 beacons, {}, {} thread{}", which, threads, threads == 1 ? "" : "s");
       if (offset == silent) {
@@ -260,8 +266,11 @@ int main(int argc, char** argv) {
     if (wants("startup")) startup(f);
     if (wants("rtf")) real_time(f, seconds);
     if (wants("cost")) cost(f, seconds);
-    if (wants("spread1")) real_time(f, seconds, &spread);
-    if (wants("sync1")) real_time(f, seconds, &none);
+    for (unsigned threads : {1u, 2u}) {
+      if (wants(fmt::format("spread{}", threads).c_str())) real_time(f, seconds, &spread, threads);
+      if (wants(fmt::format("sync{}", threads).c_str())) real_time(f, seconds, &none, threads);
+      if (wants(fmt::format("silent{}", threads).c_str())) real_time(f, seconds, &silent, threads);
+    }
     // cost:N and chain:N, only [range] or only [range, drop, delay] at that N (for profiling).
     for (std::size_t n : {300, 1000, 3000, 10000}) {
       if (wants(fmt::format("cost:{}", n).c_str())) cost(f, seconds, n, false);

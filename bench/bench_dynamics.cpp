@@ -36,11 +36,12 @@ void control(benchmark::State& bench) {
   std::vector<std::string> names;
   for (const AgentConfig& a : world.agents) names.push_back(a.name);
   const AgentDirectory directory(names);
+  TopicDirectory topics;
   std::vector<Mailbox> mailboxes(world.agents.size());
   std::vector<std::unique_ptr<MailboxPort>> ports;
   std::vector<std::unique_ptr<ControlLawHost>> laws;
   for (std::uint32_t i = 0; i < world.agents.size(); ++i) {
-    ports.push_back(std::make_unique<MailboxPort>(directory, i, mailboxes[i]));
+    ports.push_back(std::make_unique<MailboxPort>(directory, topics, i, mailboxes[i]));
     laws.push_back(std::make_unique<ControlLawHost>(world, world.agents[i], plugins, *ports[i]));
   }
   for (auto& law : laws) law->init();

@@ -3,7 +3,7 @@
 #include "digest.hpp"
 #include "frame_buffer.hpp"
 #include "frame_codec.hpp"
-#include "mailbox.hpp"
+#include "mail_frames.hpp"
 
 #include <boost/asio.hpp>
 
@@ -121,6 +121,7 @@ void AgentProcess::run() {
   std::vector<std::string> all_names;
   for (const AgentConfig& a : world_.agents) all_names.push_back(a.name);
   const AgentDirectory directory(std::move(all_names));
+  TopicDirectory topics;
   std::vector<Mailbox> mailboxes(names_.size());
   std::vector<std::unique_ptr<MailboxPort>> ports;
   std::vector<std::unique_ptr<ControlLawHost>> laws;
@@ -129,7 +130,7 @@ void AgentProcess::run() {
   for (std::size_t k = 0; k < names_.size(); ++k) {
     const auto a = std::find_if(world_.agents.begin(), world_.agents.end(), [&](const AgentConfig& c) { return c.name == names_[k]; });
     state_counts.push_back(world_.behaviors[a->behavior].states.size());
-    ports.push_back(std::make_unique<MailboxPort>(directory, welcome.agent_ids[k], mailboxes[k]));
+    ports.push_back(std::make_unique<MailboxPort>(directory, topics, welcome.agent_ids[k], mailboxes[k]));
     laws.push_back(a->controller.empty() ? nullptr : std::make_unique<ControlLawHost>(world_, *a, plugins, *ports[k]));
     commands.agents.push_back({welcome.agent_ids[k], std::vector<double>(world_.behaviors[a->behavior].commands.size(), 0.0), {}});
   }
@@ -171,14 +172,12 @@ void AgentProcess::run() {
       for (std::size_t k = 0; k < laws.size(); ++k) {
         if (states.agents[k].agent != commands.agents[k].agent || states.agents[k].state.size() != state_counts[k])
           throw AgentLinkError("the server broke the protocol: a state of the wrong agent or size");
-        for (wire::Delivery& d : states.agents[k].inbox)
-          mailboxes[k].inbox.push_back({std::make_shared<const SharedMessage>(SharedMessage{
-                                            d.sender, std::move(d.topic), d.type_hash, std::move(d.type_name), d.sent_at, 0,
-                                            std::move(d.bytes)}),
-                                        d.delivered_at});
+        for (wire::Delivery& d : states.agents[k].inbox) mailboxes[k].inbox.push_back(from_frame(std::move(d), topics));
         ports[k]->accept();
         if (laws[k]) laws[k]->control(states.time, h.step, states.agents[k].state, commands.agents[k].command);
-        commands.agents[k].outbox.swap(mailboxes[k].outbox);
+        std::vector<wire::Outgoing>& sent = commands.agents[k].outbox;
+        sent.resize(mailboxes[k].outbox.size());
+        for (std::size_t m = 0; m < sent.size(); ++m) to_frame(mailboxes[k].outbox.begin()[m], topics, sent[m]);
         mailboxes[k].outbox.clear();
       }
     } catch (const ControlLawError& e) {

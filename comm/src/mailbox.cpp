@@ -13,38 +13,66 @@ const std::uint32_t* AgentDirectory::find(std::string_view name) const {
   return it == ids_.end() ? nullptr : &it->second;
 }
 
-MailboxPort::MailboxPort(const AgentDirectory& directory, std::uint32_t self, Mailbox& mailbox)
-    : directory_(&directory), self_(self), mailbox_(&mailbox) {}
-
-MailboxPort::Topic* MailboxPort::find_topic(std::string_view name) {
-  for (Topic& t : topics_)
-    if (t.name == name) return &t;
-  return nullptr;
+std::uint32_t TopicDirectory::intern(std::string_view topic) {
+  const std::lock_guard lock(mutex_);
+  if (const auto it = ids_.find(topic); it != ids_.end()) return it->second;
+  const auto id = static_cast<std::uint32_t>(names_.size());
+  ids_.emplace(names_.emplace_back(topic), id);
+  return id;
 }
 
+std::string_view TopicDirectory::name(std::uint32_t topic) const {
+  const std::lock_guard lock(mutex_);
+  return names_.at(topic);
+}
+
+void TopicDirectory::add_type(const TypeTag& type) {
+  const std::lock_guard lock(mutex_);
+  types_.try_emplace(type.hash, type.name);
+}
+
+std::string TopicDirectory::type_name(std::uint64_t hash) const {
+  const std::lock_guard lock(mutex_);
+  const auto it = types_.find(hash);
+  return it != types_.end() ? it->second : "unknown type " + std::to_string(hash);
+}
+
+OutgoingMessage& Outbox::add() {
+  if (size_ == messages_.size()) messages_.emplace_back();
+  OutgoingMessage& m = messages_[size_++];
+  m.to.clear();
+  m.bytes.clear();
+  return m;
+}
+
+MailboxPort::MailboxPort(const AgentDirectory& agents, TopicDirectory& topics, std::uint32_t self, Mailbox& mailbox)
+    : agents_(&agents), topics_(&topics), self_(self), mailbox_(&mailbox) {}
+
 std::uint32_t MailboxPort::open_topic(std::string_view topic, const TypeTag& type) {
-  if (Topic* t = find_topic(topic)) {
-    if (t->type.hash != type.hash)
-      throw std::invalid_argument("agent '" + directory_->name(self_) + "' already uses topic '" + std::string(topic) +
-                                  "' with messages of type '" + t->type.name + "', not '" + type.name + "'");
-    return static_cast<std::uint32_t>(t - topics_.data());
-  }
-  topics_.push_back({std::string(topic), type, {}, {}});
-  return static_cast<std::uint32_t>(topics_.size() - 1);
+  const std::uint32_t id = topics_->intern(topic);
+  for (const Topic& t : open_)
+    if (t.id == id) {
+      if (t.type.hash != type.hash)
+        throw std::invalid_argument("agent '" + agents_->name(self_) + "' already uses topic '" + std::string(topic) +
+                                    "' with messages of type '" + t.type.name + "', not '" + type.name + "'");
+      return static_cast<std::uint32_t>(&t - open_.data());
+    }
+  topics_->add_type(type);
+  open_.push_back({id, type, {}, {}, {}});
+  return static_cast<std::uint32_t>(open_.size() - 1);
 }
 
 void MailboxPort::send(std::uint32_t topic, std::span<const std::string> to, std::span<const std::uint8_t> bytes) {
-  const Topic& t = topics_.at(topic);
-  wire::Outgoing& out = mailbox_->outbox.emplace_back();
-  out.topic = t.name;
+  const Topic& t = open_.at(topic);
+  OutgoingMessage& out = mailbox_->outbox.add();
+  out.topic = t.id;
   out.type_hash = t.type.hash;
-  out.type_name = t.type.name;
   out.broadcast = to.empty();
   for (const std::string& name : to) {
-    const std::uint32_t* id = directory_->find(name);
+    const std::uint32_t* id = agents_->find(name);
     if (!id) {
       mailbox_->outbox.pop_back();
-      throw std::invalid_argument("topic '" + t.name + "': no agent '" + name + "' to send to");
+      throw std::invalid_argument("topic '" + std::string(topics_->name(t.id)) + "': no agent '" + name + "' to send to");
     }
     out.to.push_back(*id);
   }
@@ -52,31 +80,44 @@ void MailboxPort::send(std::uint32_t topic, std::span<const std::string> to, std
 }
 
 void MailboxPort::accept() {
-  for (Topic& t : topics_) t.taken.clear();
+  // Most agents have no mail at most steps: their topics are not even looked at.
+  if (!holding_ && mailbox_->inbox.empty()) return;
+  holding_ = false;
+  for (Topic& t : open_) {
+    t.taken.clear();
+    t.view.clear();
+  }
   for (InboxEntry& e : mailbox_->inbox)
-    if (Topic* t = find_topic(e.message->topic)) t->unread.push_back(std::move(e));
+    for (Topic& t : open_)
+      if (t.id == e.message->topic) {
+        t.unread.push_back(std::move(e));
+        break;
+      }
   // Messages on topics this agent has no receiver for reached it, and are not kept.
   mailbox_->inbox.clear();
+  for (const Topic& t : open_) holding_ = holding_ || !t.unread.empty();
 }
 
-std::vector<IncomingMessage> MailboxPort::take(std::uint32_t topic) {
-  Topic& t = topics_.at(topic);
+std::span<const IncomingMessage> MailboxPort::take(std::uint32_t topic) {
+  Topic& t = open_.at(topic);
   t.taken.clear();
-  for (InboxEntry& e : t.unread) {
+  t.view.clear();
+  if (t.unread.empty()) return {};
+  // All checked before any is taken: a refused message leaves the topic as it was.
+  for (const InboxEntry& e : t.unread) {
     const SharedMessage& m = *e.message;
     if (m.type_hash != t.type.hash)
-      throw std::runtime_error("topic '" + t.name + "': a message from '" + directory_->name(m.sender) + "' has type '" +
-                               m.type_name + "', but agent '" + directory_->name(self_) + "' receives '" + t.type.name + "'");
-    t.taken.push_back(std::move(e));
+      throw std::runtime_error("topic '" + std::string(topics_->name(t.id)) + "': a message from '" + agents_->name(m.sender) +
+                               "' has type '" + topics_->type_name(m.type_hash) + "', but agent '" + agents_->name(self_) +
+                               "' receives '" + t.type.name + "'");
   }
-  t.unread.clear();
-  std::vector<IncomingMessage> out;
-  out.reserve(t.taken.size());
+  t.taken.swap(t.unread);
+  holding_ = true;
   for (const InboxEntry& e : t.taken) {
     const SharedMessage& m = *e.message;
-    out.push_back({m.sender, directory_->name(m.sender), m.sent_at, e.delivered_at, m.type_hash, m.type_name, m.bytes});
+    t.view.push_back({m.sender, agents_->name(m.sender), m.sent_at, e.delivered_at, m.bytes});
   }
-  return out;
+  return t.view;
 }
 
 }  // namespace ascari

@@ -3,37 +3,17 @@
 // who fills the inbox and empties the outbox differs (the engine's router, or the frames).
 #pragma once
 
-#include "wire_format.hpp"
-
 #include <ascari/message_port.hpp>
 
+#include <cstdint>
+#include <deque>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
 namespace ascari {
-
-// A message on its way: stored once, shared by every receiver it is delivered to.
-struct SharedMessage {
-  std::uint32_t sender = 0;
-  std::string topic;
-  std::uint64_t type_hash = 0;
-  std::string type_name;
-  double sent_at = 0;
-  std::uint64_t sent_step = 0;
-  std::vector<std::uint8_t> bytes;
-};
-
-struct InboxEntry {
-  std::shared_ptr<const SharedMessage> message;
-  double delivered_at = 0;
-};
-
-struct Mailbox {
-  std::vector<InboxEntry> inbox;       // due at this control step, filled before the control law runs
-  std::vector<wire::Outgoing> outbox;  // sent during this control step
-};
 
 // The names of all agents by id, and ids by name: shared, read-only once built.
 class AgentDirectory {
@@ -48,9 +28,75 @@ private:
   std::unordered_map<std::string, std::uint32_t> ids_;
 };
 
+// Topic names and message types by number, so that messages carry and compare numbers. Grows
+// as agents open topics (at any time, from any thread); the numbers are local to a process
+// (frames carry the names).
+class TopicDirectory {
+public:
+  std::uint32_t intern(std::string_view topic);
+  std::string_view name(std::uint32_t topic) const;
+  void add_type(const TypeTag& type);
+  // The name of a type added before, or "unknown type <hash>".
+  std::string type_name(std::uint64_t hash) const;
+
+private:
+  mutable std::mutex mutex_;
+  std::deque<std::string> names_;  // a deque: the names handed out stay where they are
+  std::unordered_map<std::string_view, std::uint32_t> ids_;
+  std::unordered_map<std::uint64_t, std::string> types_;
+};
+
+// A message on its way: stored once, shared by every receiver it is delivered to.
+struct SharedMessage {
+  std::uint32_t sender = 0;
+  std::uint32_t topic = 0;  // in the process's TopicDirectory
+  std::uint64_t type_hash = 0;
+  double sent_at = 0;
+  std::uint64_t sent_step = 0;
+  std::vector<std::uint8_t> bytes;
+};
+
+struct InboxEntry {
+  std::shared_ptr<const SharedMessage> message;
+  double delivered_at = 0;
+};
+
+// A message an agent sent during a control step.
+struct OutgoingMessage {
+  std::uint32_t topic = 0;  // in the process's TopicDirectory
+  std::uint64_t type_hash = 0;
+  bool broadcast = true;
+  std::vector<std::uint32_t> to;  // agent ids, when not a broadcast
+  std::vector<std::uint8_t> bytes;
+};
+
+// The messages of one control step. Cleared, its messages keep their buffers for the next
+// step, so that sending allocates nothing once a run has warmed up.
+class Outbox {
+public:
+  OutgoingMessage& add();
+  void pop_back() { --size_; }
+  void clear() { size_ = 0; }
+  bool empty() const { return size_ == 0; }
+  std::size_t size() const { return size_; }
+  OutgoingMessage* begin() { return messages_.data(); }
+  OutgoingMessage* end() { return messages_.data() + size_; }
+  const OutgoingMessage* begin() const { return messages_.data(); }
+  const OutgoingMessage* end() const { return messages_.data() + size_; }
+
+private:
+  std::vector<OutgoingMessage> messages_;
+  std::size_t size_ = 0;
+};
+
+struct Mailbox {
+  std::vector<InboxEntry> inbox;  // due at this control step, filled before the control law runs
+  Outbox outbox;                  // sent during this control step
+};
+
 class MailboxPort final : public MessagePort {
 public:
-  MailboxPort(const AgentDirectory& directory, std::uint32_t self, Mailbox& mailbox);
+  MailboxPort(const AgentDirectory& agents, TopicDirectory& topics, std::uint32_t self, Mailbox& mailbox);
 
   // At the start of a control step: the mailbox's inbox becomes readable (and the messages
   // taken at the previous step are released).
@@ -58,21 +104,23 @@ public:
 
   std::uint32_t open_topic(std::string_view topic, const TypeTag& type) override;
   void send(std::uint32_t topic, std::span<const std::string> to, std::span<const std::uint8_t> bytes) override;
-  std::vector<IncomingMessage> take(std::uint32_t topic) override;
+  std::span<const IncomingMessage> take(std::uint32_t topic) override;
 
 private:
   struct Topic {
-    std::string name;
+    std::uint32_t id;  // in the TopicDirectory
     TypeTag type;
     std::vector<InboxEntry> unread;
     std::vector<InboxEntry> taken;  // returned by the last take(), alive until the next take() or accept()
+    std::vector<IncomingMessage> view;  // of taken
   };
-  Topic* find_topic(std::string_view name);
 
-  const AgentDirectory* directory_;
+  const AgentDirectory* agents_;
+  TopicDirectory* topics_;
   std::uint32_t self_;
   Mailbox* mailbox_;
-  std::vector<Topic> topics_;
+  std::vector<Topic> open_;  // by the number open_topic() returned
+  bool holding_ = false;  // some topic has unread or taken messages
 };
 
 }  // namespace ascari

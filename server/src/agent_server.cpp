@@ -1,6 +1,7 @@
 #include "agent_server.hpp"
 
 #include "frame_buffer.hpp"
+#include "mail_frames.hpp"
 
 #include <ascari/plugin.hpp>
 
@@ -268,7 +269,7 @@ void AgentServer::wait_for_agents() {
 
 void AgentServer::poll() { io_.poll(); }
 
-void AgentServer::send_states(const StateDatabase& database, std::vector<Mailbox>& mailboxes) {
+void AgentServer::send_states(const StateDatabase& database, std::vector<Mailbox>& mailboxes, const TopicDirectory& topics) {
   awaited_step_ = database.step();
   replies_missing_ = 0;
   for (const auto& session : agent_sessions_) {
@@ -282,17 +283,7 @@ void AgentServer::send_states(const StateDatabase& database, std::vector<Mailbox
       // Copied into the frame's reused deliveries: their buffers keep their capacity.
       const std::vector<InboxEntry>& inbox = mailboxes[i].inbox;
       out.inbox.resize(inbox.size());
-      for (std::size_t m = 0; m < inbox.size(); ++m) {
-        const SharedMessage& message = *inbox[m].message;
-        wire::Delivery& d = out.inbox[m];
-        d.sender = message.sender;
-        d.topic = message.topic;
-        d.type_hash = message.type_hash;
-        d.type_name = message.type_name;
-        d.sent_at = message.sent_at;
-        d.delivered_at = inbox[m].delivered_at;
-        d.bytes.assign(message.bytes.begin(), message.bytes.end());
-      }
+      for (std::size_t m = 0; m < inbox.size(); ++m) to_frame(*inbox[m].message, inbox[m].delivered_at, topics, out.inbox[m]);
       mailboxes[i].inbox.clear();
     }
     session->replied_ = false;
@@ -301,7 +292,7 @@ void AgentServer::send_states(const StateDatabase& database, std::vector<Mailbox
   }
 }
 
-void AgentServer::receive_commands(StateDatabase& database, std::vector<Mailbox>& mailboxes) {
+void AgentServer::receive_commands(StateDatabase& database, std::vector<Mailbox>& mailboxes, TopicDirectory& topics) {
   const auto deadline = Clock::now() + options_.step_timeout;
   while (replies_missing_ > 0 && !failure_) {
     if (io_.run_one_until(deadline) == 0 && Clock::now() >= deadline) {
@@ -317,8 +308,9 @@ void AgentServer::receive_commands(StateDatabase& database, std::vector<Mailbox>
       wire::AgentCommand& in = session->commands_in_.agents[k];
       const std::size_t i = session->agents_[k];
       std::copy(in.command.begin(), in.command.end(), database.command(i).begin());
-      mailboxes[i].outbox.swap(in.outbox);
-      in.outbox.clear();
+      Outbox& outbox = mailboxes[i].outbox;
+      outbox.clear();
+      for (wire::Outgoing& m : in.outbox) from_frame(m, topics, outbox.add());
     }
   }
   std::vector<std::size_t> lost;

@@ -55,10 +55,10 @@ public:
   // agents after the connect timeout.
   void wait_for_agents();
   // Sends each agent process its agents' states for step k.
-  void send_states(const StateDatabase& database, std::vector<Mailbox>& mailboxes) override;
+  void send_states(const StateDatabase& database, std::vector<Mailbox>& mailboxes, const TopicDirectory& topics) override;
   // Waits for every command frame of step k and writes the commands into the database; an
   // agent process that disconnects or misses the step timeout is handled by the policy.
-  void receive_commands(StateDatabase& database, std::vector<Mailbox>& mailboxes) override;
+  void receive_commands(StateDatabase& database, std::vector<Mailbox>& mailboxes, TopicDirectory& topics) override;
   // Serves connections and handshakes between steps without blocking.
   void poll() override;
   // Tells every connected peer the run is over (failed: it ended with the error `reason`).

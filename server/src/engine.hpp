@@ -43,6 +43,7 @@ public:
   const StateDatabase& database() const { return database_; }
   const MessageStats& message_stats() const { return router_.stats(); }
   const AgentDirectory& directory() const { return directory_; }
+  TopicDirectory& topics() { return topics_; }
   const WorldConfig& world() const { return *world_; }
   unsigned threads() const { return pool_.size(); }
 
@@ -55,6 +56,7 @@ private:
   const WorldConfig* world_;
   StateDatabase database_;
   AgentDirectory directory_;
+  TopicDirectory topics_;
   std::vector<Mailbox> mailboxes_;
   std::vector<std::unique_ptr<MailboxPort>> ports_;
   MessageRouter router_;

@@ -12,8 +12,8 @@ std::size_t state_index(const std::vector<std::string>& names, const char* name)
 }
 }  // namespace
 
-MessageRouter::MessageRouter(const WorldConfig& world, const StateDatabase& database, ChannelChain chain)
-    : world_(&world), chain_(std::move(chain)), views_(database.size()), tables_(chain_.size()) {
+MessageRouter::MessageRouter(const WorldConfig& world, const StateDatabase& database, const TopicDirectory& topics, ChannelChain chain)
+    : world_(&world), topics_(&topics), chain_(std::move(chain)), views_(database.size()), tables_(chain_.size()) {
   stats_.agents.resize(database.size());
   for (std::size_t k = 0; k < chain_.size(); ++k) stats_.stages.push_back({chain_.name(k), 0, {}});
   for (std::size_t i = 0; i < database.size(); ++i) {
@@ -45,6 +45,56 @@ void MessageRouter::update_filters(const StateDatabase& database) {
   }
 }
 
+void MessageRouter::Schedule::add(std::uint64_t step, Pending p) {
+  if (buckets_.empty()) first_ = step;
+  while (step < first_) {
+    buckets_.emplace_front();
+    --first_;
+  }
+  while (step - first_ >= buckets_.size()) {
+    buckets_.emplace_back();
+    if (!spare_.empty()) {
+      buckets_.back().swap(spare_.back());
+      spare_.pop_back();
+    }
+  }
+  buckets_[step - first_].push_back(std::move(p));
+}
+
+template <class Visit>
+void MessageRouter::Schedule::for_each_due(std::uint64_t step, Visit&& visit) {
+  while (!buckets_.empty() && first_ <= step) {
+    for (Pending& p : buckets_.front()) visit(p);
+    buckets_.front().clear();
+    spare_.push_back(std::move(buckets_.front()));
+    buckets_.pop_front();
+    ++first_;
+  }
+}
+
+std::shared_ptr<SharedMessage> MessageRouter::fresh_message() {
+  // Messages are released in about the order they were sent, so the oldest objects are
+  // looked at first; a few looks bound the cost when many are still in flight.
+  for (int look = 0; look < 4 && !messages_.empty(); ++look) {
+    if (reuse_from_ >= messages_.size()) reuse_from_ = 0;
+    std::shared_ptr<SharedMessage>& m = messages_[reuse_from_++];
+    // Only the router is running here, and only it holds a free object.
+    if (m.use_count() == 1) return m;
+  }
+  return messages_.emplace_back(std::make_shared<SharedMessage>());
+}
+
+std::string_view MessageRouter::topic_name(std::uint32_t topic) {
+  while (topic_names_.size() <= topic) topic_names_.emplace_back(topics_->name(static_cast<std::uint32_t>(topic_names_.size())));
+  return topic_names_[topic];
+}
+
+std::string_view MessageRouter::type_name(std::uint64_t hash) {
+  for (const auto& [h, name] : type_names_)
+    if (h == hash) return name;
+  return type_names_.emplace_back(hash, topics_->type_name(hash)).second;
+}
+
 void MessageRouter::drop(AgentId sender, std::size_t stage, std::string_view reason, std::uint64_t pairs) {
   stats_.dropped += pairs;
   stats_.agents[sender].dropped += pairs;
@@ -62,20 +112,25 @@ void MessageRouter::route(std::vector<Mailbox>& mailboxes, const StateDatabase& 
   if (senders_.empty()) return;
   update_filters(database);
   for (std::size_t i = 0; i < mailboxes.size(); ++i) {
-    for (wire::Outgoing& message : mailboxes[i].outbox) route_one(message, static_cast<AgentId>(i), sent_step, sent_at);
+    for (OutgoingMessage& message : mailboxes[i].outbox) route_one(message, static_cast<AgentId>(i), sent_step, sent_at);
     mailboxes[i].outbox.clear();
   }
 }
 
-void MessageRouter::route_one(wire::Outgoing& out, AgentId sender, std::uint64_t sent_step, double sent_at) {
+void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_t sent_step, double sent_at) {
   ++stats_.sent;
   stats_.agents[sender].sent += 1;
   stats_.agents[sender].bytes_sent += out.bytes.size();
   stats_.bytes_sent += out.bytes.size();
-  const auto stored = std::make_shared<SharedMessage>(
-      SharedMessage{sender, std::move(out.topic), out.type_hash, std::move(out.type_name), sent_at, sent_step, std::move(out.bytes)});
-  const MessageInfo info{next_id_++, sender,         out.broadcast, stored->topic, stored->type_name,
-                         stored->bytes, stored->sent_at, sent_step};
+  const std::shared_ptr<SharedMessage> stored = fresh_message();
+  stored->sender = sender;
+  stored->topic = out.topic;
+  stored->type_hash = out.type_hash;
+  stored->sent_at = sent_at;
+  stored->sent_step = sent_step;
+  stored->bytes.swap(out.bytes);  // both keep a buffer with capacity
+  const MessageInfo info{next_id_++,  sender, out.broadcast, topic_name(out.topic), type_name(out.type_hash), stored->bytes,
+                         sent_at, sent_step};
 
   // Who is asked: a broadcast reaches whom the whole filter lets hear the sender (the others
   // are not drops); a directed message to an agent the filter excludes is a drop by the stage
@@ -136,26 +191,23 @@ void MessageRouter::route_one(wire::Outgoing& out, AgentId sender, std::uint64_t
     if (!c.alive) continue;
     const double total = c.delay + message_delay;
     const auto steps = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(std::max(0.0, total) / dt)));
-    pending_[sent_step + steps].push_back({c.receiver, stored});
+    schedule_.add(sent_step + steps, {c.receiver, stored});
     ++stats_.in_flight;
   }
 }
 
 void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step, double time) {
-  while (!pending_.empty() && pending_.begin()->first <= step) {
-    for (Pending& p : pending_.begin()->second) {
-      const SharedMessage& m = *p.message;
-      --stats_.in_flight;
-      ++stats_.delivered;
-      stats_.bytes_delivered += m.bytes.size();
-      stats_.agents[m.sender].delivered += 1;
-      stats_.agents[p.receiver].received += 1;
-      stats_.agents[p.receiver].bytes_received += m.bytes.size();
-      stats_.delay_steps[step - m.sent_step] += 1;
-      mailboxes[p.receiver].inbox.push_back({std::move(p.message), time});
-    }
-    pending_.erase(pending_.begin());
-  }
+  schedule_.for_each_due(step, [&](Pending& p) {
+    const SharedMessage& m = *p.message;
+    --stats_.in_flight;
+    ++stats_.delivered;
+    stats_.bytes_delivered += m.bytes.size();
+    stats_.agents[m.sender].delivered += 1;
+    stats_.agents[p.receiver].received += 1;
+    stats_.agents[p.receiver].bytes_received += m.bytes.size();
+    stats_.delay_steps[step - m.sent_step] += 1;
+    mailboxes[p.receiver].inbox.push_back({std::move(p.message), time});
+  });
 }
 
 }  // namespace ascari

@@ -8,6 +8,7 @@
 #include "mailbox.hpp"
 #include "state_database.hpp"
 
+#include <deque>
 #include <map>
 #include <memory>
 #include <string>
@@ -44,7 +45,7 @@ struct MessageStats {
 
 class MessageRouter {
 public:
-  MessageRouter(const WorldConfig& world, const StateDatabase& database, ChannelChain chain);
+  MessageRouter(const WorldConfig& world, const StateDatabase& database, const TopicDirectory& topics, ChannelChain chain);
 
   // After step k's control laws ran and the world was integrated: route every outbox.
   void route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step, double sent_at);
@@ -64,18 +65,42 @@ private:
     bool alive;
   };
 
+  // The deliveries scheduled for each step from the next one on. Emptied buckets keep their
+  // capacity for later steps: scheduling allocates nothing in a steady state.
+  class Schedule {
+  public:
+    void add(std::uint64_t step, Pending p);
+    // The deliveries due at `step` or before, oldest step first; then release_due().
+    template <class Visit>
+    void for_each_due(std::uint64_t step, Visit&& visit);
+
+  private:
+    std::uint64_t first_ = 0;  // the step of buckets_.front()
+    std::deque<std::vector<Pending>> buckets_;
+    std::vector<std::vector<Pending>> spare_;
+  };
+
   void update_filters(const StateDatabase& database);
-  void route_one(wire::Outgoing& message, AgentId sender, std::uint64_t sent_step, double sent_at);
+  void route_one(OutgoingMessage& message, AgentId sender, std::uint64_t sent_step, double sent_at);
   void drop(AgentId sender, std::size_t stage, std::string_view reason, std::uint64_t pairs = 1);
+  // A message object no receiver holds any more, else a new one.
+  std::shared_ptr<SharedMessage> fresh_message();
+  std::string_view topic_name(std::uint32_t topic);
+  std::string_view type_name(std::uint64_t hash);
 
   const WorldConfig* world_;
+  const TopicDirectory* topics_;
   ChannelChain chain_;
   std::vector<AgentView> views_;
   std::vector<std::pair<std::size_t, std::size_t>> xy_;  // per agent: indices of its x and y states
   std::vector<AgentId> senders_;
   std::vector<FilterTable> tables_;  // cumulative: what stages 0..k let through
-  std::map<std::uint64_t, std::vector<Pending>> pending_;  // by the step they become due
+  Schedule schedule_;
   std::vector<Candidate> candidates_;
+  std::vector<std::shared_ptr<SharedMessage>> messages_;  // every message object, in use or not
+  std::size_t reuse_from_ = 0;                             // where fresh_message() looks next
+  std::vector<std::string> topic_names_;                   // by topic id, copied from the directory
+  std::vector<std::pair<std::uint64_t, std::string>> type_names_;
   std::uint64_t next_id_ = 0;
   MessageStats stats_;
 };

@@ -14,10 +14,11 @@ public:
   virtual ~RemoteAgents() = default;
   // False when no agent runs elsewhere: the engine then only polls.
   virtual bool active() const = 0;
-  // The states of a control step and, for each remote agent, its mailbox's inbox.
-  virtual void send_states(const StateDatabase& database, std::vector<Mailbox>& mailboxes) = 0;
+  // The states of a control step and, for each remote agent, its mailbox's inbox (topics
+  // numbered in `topics`).
+  virtual void send_states(const StateDatabase& database, std::vector<Mailbox>& mailboxes, const TopicDirectory& topics) = 0;
   // Their commands, and what they sent into their mailboxes' outboxes.
-  virtual void receive_commands(StateDatabase& database, std::vector<Mailbox>& mailboxes) = 0;
+  virtual void receive_commands(StateDatabase& database, std::vector<Mailbox>& mailboxes, TopicDirectory& topics) = 0;
   // Serve the network between control steps without blocking.
   virtual void poll() = 0;
 };

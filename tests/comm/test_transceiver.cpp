@@ -40,7 +40,8 @@ struct Plan {
 // A real agent's setup for transceivers: only messages() matters here.
 class Agent final : public AgentSetup {
 public:
-  Agent(const AgentDirectory& directory, std::uint32_t id) : id_(id), port_(directory, id, mailbox_), name_(directory.name(id)) {}
+  Agent(const AgentDirectory& directory, TopicDirectory& topics, std::uint32_t id)
+      : id_(id), port_(directory, topics, id, mailbox_), name_(directory.name(id)) {}
   const std::string& name() const override { return name_; }
   const std::string& behavior() const override { return empty_; }
   const std::vector<std::string>& state_names() const override { return none_; }
@@ -65,13 +66,12 @@ private:
 // the sender), as the router would with no COMMUNICATION stages.
 void exchange(std::vector<Agent*> agents, double now) {
   for (Agent* from : agents) {
-    for (wire::Outgoing& m : from->mailbox_.outbox)
+    for (const OutgoingMessage& m : from->mailbox_.outbox)
       for (Agent* to : agents) {
         const bool addressed = m.broadcast ? to != from : std::find(m.to.begin(), m.to.end(), to->id_) != m.to.end();
         if (addressed)
           to->mailbox_.inbox.push_back(
-              {std::make_shared<const SharedMessage>(SharedMessage{from->id_, m.topic, m.type_hash, m.type_name, now - 0.01, 0, m.bytes}),
-               now});
+              {std::make_shared<const SharedMessage>(SharedMessage{from->id_, m.topic, m.type_hash, now - 0.01, 0, m.bytes}), now});
       }
     from->mailbox_.outbox.clear();
   }
@@ -81,7 +81,8 @@ void exchange(std::vector<Agent*> agents, double now) {
 class Transceivers : public ::testing::Test {
 protected:
   AgentDirectory directory{{"a", "b", "c"}};
-  Agent a{directory, 0}, b{directory, 1}, c{directory, 2};
+  TopicDirectory topics;
+  Agent a{directory, topics, 0}, b{directory, topics, 1}, c{directory, topics, 2};
 };
 
 }  // namespace

@@ -24,8 +24,6 @@ struct IncomingMessage {
   std::string_view sender_name;
   double sent_at = 0;            // simulated time of the control step it was sent in
   double delivered_at = 0;       // simulated time it became readable here
-  std::uint64_t type_hash = 0;
-  std::string_view type_name;
   std::span<const std::uint8_t> bytes;  // the serialized message
 };
 
@@ -33,16 +31,17 @@ class MessagePort {
 public:
   virtual ~MessagePort() = default;
   // Declares that this agent uses `topic` with messages of `type`; returns the topic's id
-  // for send() and received(). Throws std::invalid_argument if this agent already uses the
+  // for send() and take(). Throws std::invalid_argument if this agent already uses the
   // topic with another type.
   virtual std::uint32_t open_topic(std::string_view topic, const TypeTag& type) = 0;
   // Sends serialized bytes on a topic: to every agent the channel lets hear it when `to` is
   // empty, else to the agents named. Throws std::invalid_argument for an unknown name.
   virtual void send(std::uint32_t topic, std::span<const std::string> to, std::span<const std::uint8_t> bytes) = 0;
   // Messages on the topic delivered since the last call, oldest first; each is returned once.
-  // What they point to stays valid until the next take() of the topic or the next step.
+  // The span and what it points to stay valid until the next take() of the topic or the next
+  // step.
   // Throws std::runtime_error naming both types when a message of another type arrived.
-  virtual std::vector<IncomingMessage> take(std::uint32_t topic) = 0;
+  virtual std::span<const IncomingMessage> take(std::uint32_t topic) = 0;
 };
 
 }  // namespace ascari

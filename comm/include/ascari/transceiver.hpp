@@ -129,25 +129,26 @@ public:
     id_ = port_->open_topic(topic_, detail::type_tag<T>());
   }
 
-  // The messages delivered since the last call, oldest first.
-  std::vector<Message<T>> receive() {
-    std::vector<Message<T>> out;
-    const std::vector<IncomingMessage> incoming = port_->take(id_);
-    if (incoming.empty()) return out;
-    out.reserve(incoming.size());
+  // The messages delivered since the last call, oldest first. The vector is the receiver's
+  // own, reused (with the buffers of its messages) at the next call.
+  const std::vector<Message<T>>& receive() {
+    const std::span<const IncomingMessage> incoming = port_->take(id_);
+    received_.resize(incoming.size());
+    if (incoming.empty()) return received_;
     if (!decoder_) decoder_ = std::make_unique<Decoder>();
-    for (const IncomingMessage& in : incoming) {
-      Message<T>& m = out.emplace_back();
-      m.sender = std::string(in.sender_name);
+    for (std::size_t i = 0; i < incoming.size(); ++i) {
+      const IncomingMessage& in = incoming[i];
+      Message<T>& m = received_[i];
+      m.sender.assign(in.sender_name);
       m.sender_id = in.sender;
       m.sent_at = in.sent_at;
       m.delivered_at = in.delivered_at;
+      // cereal reads through the stream buffer, never touching the stream's state: no clear().
       decoder_->source.reset(in.bytes);
-      decoder_->stream.clear();
       cereal::BinaryInputArchive archive(decoder_->stream);  // fresh per message, like the sender's
       archive(m.data);
     }
-    return out;
+    return received_;
   }
   const std::string& topic() const { return topic_; }
 
@@ -161,6 +162,7 @@ private:
   MessagePort* port_;
   std::string topic_;
   std::uint32_t id_ = 0;
+  std::vector<Message<T>> received_;
   std::unique_ptr<Decoder> decoder_;
 };
 

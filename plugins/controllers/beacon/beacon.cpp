@@ -36,7 +36,7 @@
 #include <optional>
 #include <string>
 #include <tuple>
-#include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -114,11 +114,9 @@ public:
   void control(ascari::ControlStep& step) override {
     for (const ascari::Message<BeaconMessage>& m : channel_->receive()) {
       ++heard_;
-      // Keyed by sender id: a map keyed by name (hashing and comparing strings) was most of
-      // this law's cost.
-      auto [it, first] = next_counter_.try_emplace(m.sender_id, 0);
-      if (m.data.counter != it->second) ++gaps_;
-      it->second = m.data.counter + 1;
+      std::uint64_t& expected = expected_counter(m.sender_id);
+      if (m.data.counter != expected) ++gaps_;
+      expected = m.data.counter + 1;
     }
     if (v_) step.command(ascari::CommandId{*v_}, parameters_.v);
     if (w_) step.command(ascari::CommandId{*w_}, parameters_.w);
@@ -159,6 +157,16 @@ private:
   }
   static double nan() { return std::numeric_limits<double>::quiet_NaN(); }
 
+  // The counter expected next from a sender, 0 for one not heard before. A vector sorted by
+  // sender id: an agent hears from a handful of neighbours, and a hash map's scattered nodes
+  // were most of this law's cost with 10,000 agents (a cache miss per message).
+  std::uint64_t& expected_counter(std::uint32_t sender) {
+    const auto it = std::lower_bound(next_counter_.begin(), next_counter_.end(), sender,
+                                     [](const std::pair<std::uint32_t, std::uint64_t>& e, std::uint32_t id) { return e.first < id; });
+    if (it != next_counter_.end() && it->first == sender) return it->second;
+    return next_counter_.insert(it, {sender, 0})->second;
+  }
+
   BeaconParameters parameters_;
   std::optional<std::size_t> x_, y_, theta_, v_, w_;
   std::optional<std::size_t> sent_out_, heard_out_, heard_from_out_, gaps_out_;
@@ -166,7 +174,7 @@ private:
   BeaconMessage message_;
   double next_send_ = 0;
   std::uint64_t sent_ = 0, heard_ = 0, gaps_ = 0;
-  std::unordered_map<std::uint32_t, std::uint64_t> next_counter_;  // per sender id: the counter expected next
+  std::vector<std::pair<std::uint32_t, std::uint64_t>> next_counter_;  // (sender id, counter expected next), by id
 };
 
 }  // namespace

@@ -2,7 +2,9 @@
 // (whose capacity is reused message after message) and a source reading a span.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <streambuf>
 #include <vector>
@@ -36,6 +38,15 @@ public:
     setg(begin, begin, begin + in.size());
   }
   std::size_t left() const { return static_cast<std::size_t>(egptr() - gptr()); }
+
+protected:
+  // One copy per field: the base class's xsgetn goes through underflow() checks per chunk.
+  std::streamsize xsgetn(char* s, std::streamsize n) override {
+    const std::streamsize got = std::min<std::streamsize>(n, egptr() - gptr());
+    std::memcpy(s, gptr(), static_cast<std::size_t>(got));
+    gbump(static_cast<int>(got));
+    return got;
+  }
 };
 
 }  // namespace ascari::detail
