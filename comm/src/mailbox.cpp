@@ -31,10 +31,10 @@ void TopicDirectory::add_type(const TypeTag& type) {
   types_.try_emplace(type.hash, type.name);
 }
 
-std::string TopicDirectory::type_name(std::uint64_t hash) const {
+std::string_view TopicDirectory::type_name(std::uint64_t hash) const {
   const std::lock_guard lock(mutex_);
   const auto it = types_.find(hash);
-  return it != types_.end() ? it->second : "unknown type " + std::to_string(hash);
+  return it != types_.end() ? std::string_view(it->second) : std::string_view("unknown type");
 }
 
 OutgoingMessage& Outbox::add() {
@@ -108,7 +108,7 @@ std::span<const IncomingMessage> MailboxPort::take(std::uint32_t topic) {
     const SharedMessage& m = *e.message;
     if (m.type_hash != t.type.hash)
       throw std::runtime_error("topic '" + std::string(topics_->name(t.id)) + "': a message from '" + agents_->name(m.sender) +
-                               "' has type '" + topics_->type_name(m.type_hash) + "', but agent '" + agents_->name(self_) +
+                               "' has type '" + std::string(topics_->type_name(m.type_hash)) + "', but agent '" + agents_->name(self_) +
                                "' receives '" + t.type.name + "'");
   }
   t.taken.swap(t.unread);

@@ -36,8 +36,8 @@ public:
   std::uint32_t intern(std::string_view topic);
   std::string_view name(std::uint32_t topic) const;
   void add_type(const TypeTag& type);
-  // The name of a type added before, or "unknown type <hash>".
-  std::string type_name(std::uint64_t hash) const;
+  // The name of a type added before, or "unknown type"; valid as long as the directory.
+  std::string_view type_name(std::uint64_t hash) const;
 
 private:
   mutable std::mutex mutex_;

@@ -81,6 +81,7 @@ void Engine::step() {
   const std::uint64_t k = database_.step();
   const double t = database_.time();
   const bool control_due = k % world_->control_every == 0;
+  router_.clear_events();
   if (control_due) router_.deliver(mailboxes_, k, t);
   if (!remote_ || !remote_->active()) {
     if (remote_ && (k & 255) == 0) remote_->poll();

@@ -42,6 +42,9 @@ public:
 
   const StateDatabase& database() const { return database_; }
   const MessageStats& message_stats() const { return router_.stats(); }
+  // Off by default (they cost a little per message); see MessageEvent.
+  void keep_message_events(bool keep) { router_.keep_events(keep); }
+  const std::vector<MessageEvent>& message_events() const { return router_.events(); }
   const AgentDirectory& directory() const { return directory_; }
   TopicDirectory& topics() { return topics_; }
   const WorldConfig& world() const { return *world_; }

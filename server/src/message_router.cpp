@@ -95,13 +95,17 @@ std::string_view MessageRouter::type_name(std::uint64_t hash) {
   return type_names_.emplace_back(hash, topics_->type_name(hash)).second;
 }
 
-void MessageRouter::drop(AgentId sender, std::size_t stage, std::string_view reason, std::uint64_t pairs) {
-  stats_.dropped += pairs;
-  stats_.agents[sender].dropped += pairs;
-  stats_.stages[stage].dropped += pairs;
+void MessageRouter::drop(const MessageInfo& message, AgentId receiver, std::size_t stage, std::string_view reason) {
+  ++stats_.dropped;
+  ++stats_.agents[message.sender].dropped;
+  ++stats_.stages[stage].dropped;
   auto& reasons = stats_.stages[stage].reasons;
-  const auto known = reasons.find(reason);
-  (known != reasons.end() ? known->second : reasons[std::string(reason)]) += pairs;
+  auto known = reasons.find(reason);
+  if (known == reasons.end()) known = reasons.emplace(std::string(reason), 0).first;
+  ++known->second;
+  if (keep_events_)
+    events_.push_back({MessageEvent::Kind::dropped, message.id, message.sender, receiver, message.topic, message.bytes.size(),
+                       message.sent_step, static_cast<int>(stage), known->first});
 }
 
 void MessageRouter::route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step,
@@ -131,6 +135,8 @@ void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_
   stored->bytes.swap(out.bytes);  // both keep a buffer with capacity
   const MessageInfo info{next_id_++,  sender, out.broadcast, topic_name(out.topic), type_name(out.type_hash), stored->bytes,
                          sent_at, sent_step};
+  if (keep_events_)
+    events_.push_back({MessageEvent::Kind::sent, info.id, sender, sender, info.topic, info.bytes.size(), sent_step, -1, {}});
 
   // Who is asked: a broadcast reaches whom the whole filter lets hear the sender (the others
   // are not drops); a directed message to an agent the filter excludes is a drop by the stage
@@ -151,7 +157,7 @@ void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_
       for (std::size_t k = 0; k < chain_.size() && excluded_by == chain_.size(); ++k)
         if (!tables_[k].allows(sender, r)) excluded_by = k;
       if (excluded_by < chain_.size()) {
-        drop(sender, excluded_by, "filtered");
+        drop(info, r, excluded_by, "filtered");
       } else {
         candidates_.push_back({r, 0.0, true});
       }
@@ -167,7 +173,8 @@ void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_
     verdict.reset(message_delay);
     chain_.stage(k).receive(info, verdict);
     if (verdict.dropped()) {
-      drop(sender, k, verdict.reason(), alive);
+      for (const Candidate& c : candidates_)
+        if (c.alive) drop(info, c.receiver, k, verdict.reason());
       alive = 0;
       break;
     }
@@ -179,7 +186,7 @@ void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_
       if (verdict.dropped()) {
         c.alive = false;
         --alive;
-        drop(sender, k, verdict.reason());
+        drop(info, c.receiver, k, verdict.reason());
       } else {
         c.delay = verdict.delay() - message_delay;
       }
@@ -191,7 +198,7 @@ void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_
     if (!c.alive) continue;
     const double total = c.delay + message_delay;
     const auto steps = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(std::max(0.0, total) / dt)));
-    schedule_.add(sent_step + steps, {c.receiver, stored});
+    schedule_.add(sent_step + steps, {c.receiver, stored, info.id});
     ++stats_.in_flight;
   }
 }
@@ -199,6 +206,8 @@ void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_
 void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step, double time) {
   schedule_.for_each_due(step, [&](Pending& p) {
     const SharedMessage& m = *p.message;
+    if (keep_events_)
+      events_.push_back({MessageEvent::Kind::delivered, p.id, m.sender, p.receiver, topic_name(m.topic), m.bytes.size(), m.sent_step, -1, {}});
     --stats_.in_flight;
     ++stats_.delivered;
     stats_.bytes_delivered += m.bytes.size();

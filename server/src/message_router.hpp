@@ -43,6 +43,22 @@ struct MessageStats {
   std::map<std::uint64_t, std::uint64_t> delay_steps;  // delivery delay in steps -> deliveries
 };
 
+// What happened to a message, for traces and observers. A message sent is one event; then
+// one per receiver it was offered to: delivered (at the step it became readable) or dropped
+// (by a stage, for a reason).
+struct MessageEvent {
+  enum class Kind : std::uint8_t { sent, delivered, dropped };
+  Kind kind = Kind::sent;
+  std::uint64_t message = 0;  // unique within the run, in sending order
+  AgentId sender = 0;
+  AgentId receiver = 0;       // the sender for `sent`
+  std::string_view topic;     // valid for the whole run
+  std::size_t bytes = 0;
+  std::uint64_t sent_step = 0;
+  int stage = -1;             // dropped: the index of the stage in the chain
+  std::string_view reason;    // dropped: valid for the whole run
+};
+
 class MessageRouter {
 public:
   MessageRouter(const WorldConfig& world, const StateDatabase& database, const TopicDirectory& topics, ChannelChain chain);
@@ -53,11 +69,17 @@ public:
   void deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step, double time);
 
   const MessageStats& stats() const { return stats_; }
+  // When kept: the events since clear_events() (a step's deliveries, then what it sent and
+  // dropped).
+  void keep_events(bool keep) { keep_events_ = keep; }
+  void clear_events() { events_.clear(); }
+  const std::vector<MessageEvent>& events() const { return events_; }
 
 private:
   struct Pending {
     AgentId receiver;
     std::shared_ptr<const SharedMessage> message;
+    std::uint64_t id;  // MessageInfo::id
   };
   struct Candidate {
     AgentId receiver;
@@ -82,7 +104,7 @@ private:
 
   void update_filters(const StateDatabase& database);
   void route_one(OutgoingMessage& message, AgentId sender, std::uint64_t sent_step, double sent_at);
-  void drop(AgentId sender, std::size_t stage, std::string_view reason, std::uint64_t pairs = 1);
+  void drop(const MessageInfo& message, AgentId receiver, std::size_t stage, std::string_view reason);
   // A message object no receiver holds any more, else a new one.
   std::shared_ptr<SharedMessage> fresh_message();
   std::string_view topic_name(std::uint32_t topic);
@@ -99,10 +121,12 @@ private:
   std::vector<Candidate> candidates_;
   std::vector<std::shared_ptr<SharedMessage>> messages_;  // every message object, in use or not
   std::size_t reuse_from_ = 0;                             // where fresh_message() looks next
-  std::vector<std::string> topic_names_;                   // by topic id, copied from the directory
-  std::vector<std::pair<std::uint64_t, std::string>> type_names_;
+  std::vector<std::string_view> topic_names_;              // by topic id, from the directory
+  std::vector<std::pair<std::uint64_t, std::string_view>> type_names_;
   std::uint64_t next_id_ = 0;
   MessageStats stats_;
+  bool keep_events_ = false;
+  std::vector<MessageEvent> events_;
 };
 
 }  // namespace ascari

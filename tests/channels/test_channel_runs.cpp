@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -264,3 +265,51 @@ TEST(ChannelRuns, ParameterErrorsInTheConfigNameTheirPlace) {
 }
 
 }  // namespace
+
+// The per-message events agree with the statistics, message by message: each sent message
+// is one `sent` event, each pair offered to a receiver ends delivered or dropped exactly once,
+// a delivery comes at least one step after its sending, and a drop names its stage and reason.
+TEST(ChannelRuns, MessageEventsAccountForEveryMessageAndPair) {
+  const WorldConfig world =
+      parse_world(beacon_world("  - plugin: range\n  - plugin: drop\n    probability: 0.3\n  - plugin: delay\n    mean: 0.03\n    jitter: 0.02\n"),
+                  "events.yaml", {});
+  PluginLoader p = plugins();
+  Engine engine(world, p, 2);
+  engine.keep_message_events(true);
+  std::map<std::uint64_t, std::uint64_t> sent_step;  // message -> step it was sent
+  std::map<std::pair<std::uint64_t, AgentId>, int> outcomes;
+  std::uint64_t sent = 0, delivered = 0, dropped = 0;
+  for (int k = 0; k < 200; ++k) {
+    engine.step();
+    for (const MessageEvent& e : engine.message_events()) {
+      EXPECT_EQ(e.topic, "beacon");
+      switch (e.kind) {
+        case MessageEvent::Kind::sent:
+          ++sent;
+          EXPECT_EQ(e.sent_step, static_cast<std::uint64_t>(k));
+          EXPECT_TRUE(sent_step.emplace(e.message, e.sent_step).second) << "message " << e.message << " sent twice";
+          break;
+        case MessageEvent::Kind::delivered:
+          ++delivered;
+          ASSERT_TRUE(sent_step.count(e.message)) << "delivered before it was sent";
+          EXPECT_GE(static_cast<std::uint64_t>(k), sent_step[e.message] + 1);
+          EXPECT_EQ(++outcomes[std::make_pair(e.message, e.receiver)], 1);
+          break;
+        case MessageEvent::Kind::dropped:
+          ++dropped;
+          EXPECT_EQ(e.stage, 1) << "only the drop stage drops here";
+          EXPECT_EQ(e.reason, "random loss");
+          EXPECT_EQ(++outcomes[std::make_pair(e.message, e.receiver)], 1);
+          break;
+      }
+      if (e.kind != MessageEvent::Kind::sent) EXPECT_NE(e.receiver, e.sender) << "an agent never hears itself";
+    }
+  }
+  const MessageStats& s = engine.message_stats();
+  EXPECT_EQ(sent, s.sent);
+  EXPECT_EQ(delivered, s.delivered);
+  EXPECT_EQ(dropped, s.dropped);
+  EXPECT_GT(dropped, 0u);
+  EXPECT_GT(delivered, 0u);
+  EXPECT_EQ(outcomes.size(), s.delivered + s.dropped);
+}
