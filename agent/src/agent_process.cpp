@@ -123,6 +123,7 @@ void AgentProcess::run() {
   const AgentDirectory directory(std::move(all_names));
   TopicDirectory topics;
   std::vector<Mailbox> mailboxes(names_.size());
+  std::vector<InboxFiller> inboxes(names_.size());
   std::vector<std::unique_ptr<MailboxPort>> ports;
   std::vector<std::unique_ptr<ControlLawHost>> laws;
   std::vector<std::size_t> state_counts;
@@ -172,7 +173,8 @@ void AgentProcess::run() {
       for (std::size_t k = 0; k < laws.size(); ++k) {
         if (states.agents[k].agent != commands.agents[k].agent || states.agents[k].state.size() != state_counts[k])
           throw AgentLinkError("the server broke the protocol: a state of the wrong agent or size");
-        for (wire::Delivery& d : states.agents[k].inbox) mailboxes[k].inbox.push_back(from_frame(std::move(d), topics));
+        for (wire::Delivery& d : states.agents[k].inbox) from_frame(std::move(d), topics, directory, inboxes[k]);
+        inboxes[k].hand_over(mailboxes[k]);
         ports[k]->accept();
         if (laws[k]) laws[k]->control(states.time, h.step, states.agents[k].state, commands.agents[k].command);
         std::vector<wire::Outgoing>& sent = commands.agents[k].outbox;

@@ -2,17 +2,17 @@
 
 namespace ascari {
 
-void to_frame(const SharedMessage& message, double delivered_at, const TopicDirectory& topics, wire::Delivery& out) {
+void to_frame(const IncomingMessage& message, const TopicDirectory& topics, wire::Delivery& out) {
   out.sender = message.sender;
   out.topic = topics.name(message.topic);
   out.type_hash = message.type_hash;
   out.type_name = topics.type_name(message.type_hash);
   out.sent_at = message.sent_at;
-  out.delivered_at = delivered_at;
+  out.delivered_at = message.delivered_at;
   out.bytes.assign(message.bytes.begin(), message.bytes.end());
 }
 
-InboxEntry from_frame(wire::Delivery&& delivery, TopicDirectory& topics) {
+void from_frame(wire::Delivery&& delivery, TopicDirectory& topics, const AgentDirectory& agents, InboxFiller& inbox) {
   topics.add_type({delivery.type_hash, delivery.type_name});
   auto message = std::make_shared<SharedMessage>();
   message->sender = delivery.sender;
@@ -20,7 +20,7 @@ InboxEntry from_frame(wire::Delivery&& delivery, TopicDirectory& topics) {
   message->type_hash = delivery.type_hash;
   message->sent_at = delivery.sent_at;
   message->bytes = std::move(delivery.bytes);
-  return {std::move(message), delivery.delivered_at};
+  inbox.add(std::move(message), delivery.delivered_at, agents);
 }
 
 void to_frame(const OutgoingMessage& message, const TopicDirectory& topics, wire::Outgoing& out) {

@@ -7,8 +7,9 @@
 
 namespace ascari {
 
-void to_frame(const SharedMessage& message, double delivered_at, const TopicDirectory& topics, wire::Delivery& out);
-InboxEntry from_frame(wire::Delivery&& delivery, TopicDirectory& topics);
+void to_frame(const IncomingMessage& message, const TopicDirectory& topics, wire::Delivery& out);
+// Adds the delivery to an agent's next inbox.
+void from_frame(wire::Delivery&& delivery, TopicDirectory& topics, const AgentDirectory& agents, InboxFiller& inbox);
 
 void to_frame(const OutgoingMessage& message, const TopicDirectory& topics, wire::Outgoing& out);
 void from_frame(wire::Outgoing& message, TopicDirectory& topics, OutgoingMessage& out);

@@ -1,5 +1,6 @@
 #include "mailbox.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace ascari {
@@ -37,6 +38,31 @@ std::string_view TopicDirectory::type_name(std::uint64_t hash) const {
   return it != types_.end() ? std::string_view(it->second) : std::string_view("unknown type");
 }
 
+IncomingMessage incoming(const SharedMessage& message, double delivered_at, const AgentDirectory& agents) {
+  return {message.sender, agents.name(message.sender), message.sent_at, delivered_at, message.bytes, message.topic, message.type_hash};
+}
+
+void InboxFiller::add(MessageOwner message, double delivered_at, const AgentDirectory& agents) {
+  start_filling();
+  const IncomingMessage view = incoming(*message, delivered_at, agents);
+  lists_[filling_].add(view, std::move(message));
+}
+
+void InboxFiller::hand_over(Mailbox& mailbox) {
+  start_filling();
+  const MessageList& filled = lists_[filling_];
+  mailbox.inbox = {filled.messages(), filled.owners()};
+  started_ = false;
+}
+
+// The list reused is the one handed over two steps ago, which the port has sorted since.
+void InboxFiller::start_filling() {
+  if (started_) return;
+  started_ = true;
+  filling_ ^= 1;
+  lists_[filling_].clear();
+}
+
 OutgoingMessage& Outbox::add() {
   if (size_ == messages_.size()) messages_.emplace_back();
   OutgoingMessage& m = messages_[size_++];
@@ -58,7 +84,7 @@ std::uint32_t MailboxPort::open_topic(std::string_view topic, const TypeTag& typ
       return static_cast<std::uint32_t>(&t - open_.data());
     }
   topics_->add_type(type);
-  open_.push_back({id, type, {}, {}, {}});
+  open_.push_back({id, type, {}, {}});
   return static_cast<std::uint32_t>(open_.size() - 1);
 }
 
@@ -80,44 +106,58 @@ void MailboxPort::send(std::uint32_t topic, std::span<const std::string> to, std
 }
 
 void MailboxPort::accept() {
+  const Inbox inbox = mailbox_->inbox;
+  mailbox_->inbox = {};
   // Most agents have no mail at most steps: their topics are not even looked at.
-  if (!holding_ && mailbox_->inbox.empty()) return;
-  holding_ = false;
-  for (Topic& t : open_) {
-    t.taken.clear();
-    t.view.clear();
+  if (!holding_ && inbox.empty()) return;
+  for (Topic& t : open_) t.taken.clear();
+  // Delivered at the last step and not taken: its producer keeps it until now.
+  if (!fresh_taken_) sort_into_topics(fresh_);
+  fresh_ = {};
+  fresh_taken_ = false;
+  const bool all_for_the_only_topic =
+      open_.size() == 1 && open_[0].unread.empty() &&
+      std::all_of(inbox.messages.begin(), inbox.messages.end(), [&](const IncomingMessage& m) { return m.topic == open_[0].id; });
+  if (all_for_the_only_topic) {
+    fresh_ = inbox;
+  } else {
+    sort_into_topics(inbox);
   }
-  for (InboxEntry& e : mailbox_->inbox)
+  holding_ = !fresh_.empty() || std::any_of(open_.begin(), open_.end(), [](const Topic& t) { return !t.unread.empty(); });
+}
+
+void MailboxPort::sort_into_topics(const Inbox& inbox) {
+  for (std::size_t k = 0; k < inbox.messages.size(); ++k)
     for (Topic& t : open_)
-      if (t.id == e.message->topic) {
-        t.unread.push_back(std::move(e));
+      if (t.id == inbox.messages[k].topic) {
+        t.unread.add(inbox.messages[k], inbox.owners[k]);
         break;
       }
   // Messages on topics this agent has no receiver for reached it, and are not kept.
-  mailbox_->inbox.clear();
-  for (const Topic& t : open_) holding_ = holding_ || !t.unread.empty();
+}
+
+void MailboxPort::check_types(const Topic& t, std::span<const IncomingMessage> messages) const {
+  for (const IncomingMessage& m : messages)
+    if (m.type_hash != t.type.hash)
+      throw std::runtime_error("topic '" + std::string(topics_->name(t.id)) + "': a message from '" + agents_->name(m.sender) +
+                               "' has type '" + std::string(topics_->type_name(m.type_hash)) + "', but agent '" +
+                               agents_->name(self_) + "' receives '" + t.type.name + "'");
 }
 
 std::span<const IncomingMessage> MailboxPort::take(std::uint32_t topic) {
   Topic& t = open_.at(topic);
   t.taken.clear();
-  t.view.clear();
-  if (t.unread.empty()) return {};
-  // All checked before any is taken: a refused message leaves the topic as it was.
-  for (const InboxEntry& e : t.unread) {
-    const SharedMessage& m = *e.message;
-    if (m.type_hash != t.type.hash)
-      throw std::runtime_error("topic '" + std::string(topics_->name(t.id)) + "': a message from '" + agents_->name(m.sender) +
-                               "' has type '" + std::string(topics_->type_name(m.type_hash)) + "', but agent '" + agents_->name(self_) +
-                               "' receives '" + t.type.name + "'");
+  // Checked before anything is taken: a refused message leaves the topic as it was.
+  if (topic == 0 && !fresh_.empty() && !fresh_taken_) {  // fresh_ is only ever for the first topic
+    check_types(t, fresh_.messages);
+    fresh_taken_ = true;
+    return fresh_.messages;
   }
+  if (t.unread.empty()) return {};
+  check_types(t, t.unread.messages());
   t.taken.swap(t.unread);
   holding_ = true;
-  for (const InboxEntry& e : t.taken) {
-    const SharedMessage& m = *e.message;
-    t.view.push_back({m.sender, agents_->name(m.sender), m.sent_at, e.delivered_at, m.bytes});
-  }
-  return t.view;
+  return t.taken.messages();
 }
 
 }  // namespace ascari

@@ -56,9 +56,42 @@ struct SharedMessage {
   std::vector<std::uint8_t> bytes;
 };
 
-struct InboxEntry {
-  std::shared_ptr<const SharedMessage> message;
-  double delivered_at = 0;
+using MessageOwner = std::shared_ptr<const SharedMessage>;
+
+// The messages handed to an agent, as receivers read them, and what keeps each one alive.
+class MessageList {
+public:
+  void add(const IncomingMessage& message, MessageOwner owner) {
+    messages_.push_back(message);
+    owners_.push_back(std::move(owner));
+  }
+  void clear() {
+    messages_.clear();
+    owners_.clear();
+  }
+  void swap(MessageList& other) noexcept {
+    messages_.swap(other.messages_);
+    owners_.swap(other.owners_);
+  }
+  bool empty() const { return messages_.empty(); }
+  std::size_t size() const { return messages_.size(); }
+  std::span<const IncomingMessage> messages() const { return messages_; }
+  std::span<const MessageOwner> owners() const { return owners_; }
+
+private:
+  std::vector<IncomingMessage> messages_;
+  std::vector<MessageOwner> owners_;
+};
+
+// How a receiver sees a message delivered at `delivered_at`.
+IncomingMessage incoming(const SharedMessage& message, double delivered_at, const AgentDirectory& agents);
+
+// What an agent finds in its mailbox at a control step: a slice of a list its producer (the
+// router, an agent process) keeps unchanged until it fills the mailbox twice more.
+struct Inbox {
+  std::span<const IncomingMessage> messages;
+  std::span<const MessageOwner> owners;
+  bool empty() const { return messages.empty(); }
 };
 
 // A message an agent sent during a control step.
@@ -90,8 +123,23 @@ private:
 };
 
 struct Mailbox {
-  std::vector<InboxEntry> inbox;  // due at this control step, filled before the control law runs
-  Outbox outbox;                  // sent during this control step
+  Inbox inbox;    // due at this control step, set before the control law runs
+  Outbox outbox;  // sent during this control step
+};
+
+// Fills one agent's inbox step after step (an agent process, tests): two lists in turn, so
+// that what the port was handed at the last step is still there when it sorts it.
+class InboxFiller {
+public:
+  void add(MessageOwner message, double delivered_at, const AgentDirectory& agents);
+  // The mailbox's inbox becomes what was added since the last hand_over().
+  void hand_over(Mailbox& mailbox);
+
+private:
+  void start_filling();
+  MessageList lists_[2];
+  int filling_ = 0;
+  bool started_ = false;
 };
 
 class MailboxPort final : public MessagePort {
@@ -110,17 +158,22 @@ private:
   struct Topic {
     std::uint32_t id;  // in the TopicDirectory
     TypeTag type;
-    std::vector<InboxEntry> unread;
-    std::vector<InboxEntry> taken;  // returned by the last take(), alive until the next take() or accept()
-    std::vector<IncomingMessage> view;  // of taken
+    MessageList unread;
+    MessageList taken;  // returned by the last take(), alive until the next take() or accept()
   };
+  void sort_into_topics(const Inbox& inbox);
+  void check_types(const Topic& topic, std::span<const IncomingMessage> messages) const;
 
   const AgentDirectory* agents_;
   TopicDirectory* topics_;
   std::uint32_t self_;
   Mailbox* mailbox_;
   std::vector<Topic> open_;  // by the number open_topic() returned
-  bool holding_ = false;  // some topic has unread or taken messages
+  // The last inbox, when all of it is for the only open topic and nothing older is unread:
+  // take() then hands it out as it is, with no copy.
+  Inbox fresh_;
+  bool fresh_taken_ = false;
+  bool holding_ = false;  // fresh_, or some topic's unread or taken, is not empty
 };
 
 }  // namespace ascari

@@ -281,10 +281,10 @@ void AgentServer::send_states(const StateDatabase& database, std::vector<Mailbox
       const std::span<const double> x = database.state(i);
       std::copy(x.begin(), x.end(), out.state.begin());
       // Copied into the frame's reused deliveries: their buffers keep their capacity.
-      const std::vector<InboxEntry>& inbox = mailboxes[i].inbox;
-      out.inbox.resize(inbox.size());
-      for (std::size_t m = 0; m < inbox.size(); ++m) to_frame(*inbox[m].message, inbox[m].delivered_at, topics, out.inbox[m]);
-      mailboxes[i].inbox.clear();
+      const Inbox& inbox = mailboxes[i].inbox;
+      out.inbox.resize(inbox.messages.size());
+      for (std::size_t m = 0; m < inbox.messages.size(); ++m) to_frame(inbox.messages[m], topics, out.inbox[m]);
+      mailboxes[i].inbox = {};
     }
     session->replied_ = false;
     ++replies_missing_;

@@ -22,7 +22,7 @@ std::vector<std::string> agent_names(const WorldConfig& world) {
 
 Engine::Engine(const WorldConfig& world, PluginLoader& plugins, unsigned threads, std::vector<bool> remote)
     : world_(&world), database_(world), directory_(agent_names(world)), mailboxes_(world.agents.size()),
-      router_(world, database_, topics_, ChannelChain(world, plugins)), pool_(choose_thread_count(threads, world.agents.size())) {
+      router_(world, database_, directory_, topics_, ChannelChain(world, plugins)), pool_(choose_thread_count(threads, world.agents.size())) {
   remote.resize(world.agents.size(), false);
   for (const BehaviorConfig& b : world.behaviors) models_.push_back(std::make_shared<const BehaviorModel>(b, world, plugins));
   for (std::size_t i = 0; i < world.agents.size(); ++i) {

@@ -12,8 +12,9 @@ std::size_t state_index(const std::vector<std::string>& names, const char* name)
 }
 }  // namespace
 
-MessageRouter::MessageRouter(const WorldConfig& world, const StateDatabase& database, const TopicDirectory& topics, ChannelChain chain)
-    : world_(&world), topics_(&topics), chain_(std::move(chain)), views_(database.size()), tables_(chain_.size()) {
+MessageRouter::MessageRouter(const WorldConfig& world, const StateDatabase& database, const AgentDirectory& agents,
+                             const TopicDirectory& topics, ChannelChain chain)
+    : world_(&world), agents_(&agents), topics_(&topics), chain_(std::move(chain)), views_(database.size()), tables_(chain_.size()) {
   stats_.agents.resize(database.size());
   for (std::size_t k = 0; k < chain_.size(); ++k) stats_.stages.push_back({chain_.name(k), 0, {}});
   for (std::size_t i = 0; i < database.size(); ++i) {
@@ -39,7 +40,7 @@ void MessageRouter::update_filters(const StateDatabase& database) {
     if (k == 0) {
       tables_[0].reset(views_.size());
     } else {
-      tables_[k] = tables_[k - 1];
+      tables_[k].assign(tables_[k - 1]);
     }
     chain_.stage(k).updateFilter(states, tables_[k]);
   }
@@ -115,8 +116,8 @@ void MessageRouter::route(std::vector<Mailbox>& mailboxes, const StateDatabase& 
     if (!mailboxes[i].outbox.empty()) senders_.push_back(static_cast<AgentId>(i));
   if (senders_.empty()) return;
   update_filters(database);
-  for (std::size_t i = 0; i < mailboxes.size(); ++i) {
-    for (OutgoingMessage& message : mailboxes[i].outbox) route_one(message, static_cast<AgentId>(i), sent_step, sent_at);
+  for (AgentId i : senders_) {
+    for (OutgoingMessage& message : mailboxes[i].outbox) route_one(message, i, sent_step, sent_at);
     mailboxes[i].outbox.clear();
   }
 }
@@ -204,10 +205,11 @@ void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_
 }
 
 void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step, double time) {
+  for (AgentId r : receivers_) mailboxes[r].inbox = {};
+  receivers_.clear();
+  due_.clear();
   schedule_.for_each_due(step, [&](Pending& p) {
     const SharedMessage& m = *p.message;
-    if (keep_events_)
-      events_.push_back({MessageEvent::Kind::delivered, p.id, m.sender, p.receiver, topic_name(m.topic), m.bytes.size(), m.sent_step, -1, {}});
     --stats_.in_flight;
     ++stats_.delivered;
     stats_.bytes_delivered += m.bytes.size();
@@ -215,8 +217,36 @@ void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step,
     stats_.agents[p.receiver].received += 1;
     stats_.agents[p.receiver].bytes_received += m.bytes.size();
     stats_.delay_steps[step - m.sent_step] += 1;
-    mailboxes[p.receiver].inbox.push_back({std::move(p.message), time});
+    if (keep_events_)
+      events_.push_back({MessageEvent::Kind::delivered, p.id, m.sender, p.receiver, topic_name(m.topic), m.bytes.size(), m.sent_step, -1, {}});
+    due_.push_back(std::move(p));
   });
+  filling_ ^= 1;
+  MessageList& list = inboxes_[filling_];
+  list.clear();
+  if (due_.empty()) return;
+  // Laid out receiver after receiver (a counting sort, stable: each receiver's messages keep
+  // their order), so that the control pass reads them in the order it visits the agents.
+  const std::size_t n = mailboxes.size();
+  first_due_.assign(n + 1, 0);
+  for (const Pending& p : due_) ++first_due_[p.receiver + 1];
+  for (std::size_t a = 0; a < n; ++a) first_due_[a + 1] += first_due_[a];
+  order_.resize(due_.size());
+  for (std::uint32_t k = 0; k < due_.size(); ++k) order_[first_due_[due_[k].receiver]++] = k;
+  for (std::uint32_t k : order_) {
+    const IncomingMessage view = incoming(*due_[k].message, time, *agents_);
+    list.add(view, std::move(due_[k].message));
+  }
+  const std::span<const IncomingMessage> messages = list.messages();
+  const std::span<const MessageOwner> owners = list.owners();
+  for (std::size_t begin = 0; begin < order_.size();) {
+    const AgentId r = due_[order_[begin]].receiver;
+    std::size_t end = begin + 1;
+    while (end < order_.size() && due_[order_[end]].receiver == r) ++end;
+    mailboxes[r].inbox = {messages.subspan(begin, end - begin), owners.subspan(begin, end - begin)};
+    receivers_.push_back(r);
+    begin = end;
+  }
 }
 
 }  // namespace ascari

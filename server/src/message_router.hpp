@@ -61,7 +61,8 @@ struct MessageEvent {
 
 class MessageRouter {
 public:
-  MessageRouter(const WorldConfig& world, const StateDatabase& database, const TopicDirectory& topics, ChannelChain chain);
+  MessageRouter(const WorldConfig& world, const StateDatabase& database, const AgentDirectory& agents, const TopicDirectory& topics,
+                ChannelChain chain);
 
   // After step k's control laws ran and the world was integrated: route every outbox.
   void route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step, double sent_at);
@@ -111,6 +112,7 @@ private:
   std::string_view type_name(std::uint64_t hash);
 
   const WorldConfig* world_;
+  const AgentDirectory* agents_;
   const TopicDirectory* topics_;
   ChannelChain chain_;
   std::vector<AgentView> views_;
@@ -118,6 +120,14 @@ private:
   std::vector<AgentId> senders_;
   std::vector<FilterTable> tables_;  // cumulative: what stages 0..k let through
   Schedule schedule_;
+  // The inboxes of the last two deliveries, agent after agent (a port sorts what it did not
+  // take at the next step, so the older one must still be there then).
+  MessageList inboxes_[2];
+  int filling_ = 0;
+  std::vector<Pending> due_;
+  std::vector<std::uint32_t> first_due_;  // per agent + 1: where its messages start in due order
+  std::vector<std::uint32_t> order_;      // indices into due_, receiver after receiver
+  std::vector<AgentId> receivers_;        // whose inbox the last delivery set
   std::vector<Candidate> candidates_;
   std::vector<std::shared_ptr<SharedMessage>> messages_;  // every message object, in use or not
   std::size_t reuse_from_ = 0;                             // where fresh_message() looks next

@@ -302,7 +302,9 @@ TEST(ChannelRuns, MessageEventsAccountForEveryMessageAndPair) {
           EXPECT_EQ(++outcomes[std::make_pair(e.message, e.receiver)], 1);
           break;
       }
-      if (e.kind != MessageEvent::Kind::sent) EXPECT_NE(e.receiver, e.sender) << "an agent never hears itself";
+      if (e.kind != MessageEvent::Kind::sent) {
+        EXPECT_NE(e.receiver, e.sender) << "an agent never hears itself";
+      }
     }
   }
   const MessageStats& s = engine.message_stats();

@@ -41,7 +41,7 @@ struct Plan {
 class Agent final : public AgentSetup {
 public:
   Agent(const AgentDirectory& directory, TopicDirectory& topics, std::uint32_t id)
-      : id_(id), port_(directory, topics, id, mailbox_), name_(directory.name(id)) {}
+      : id_(id), directory_(directory), port_(directory, topics, id, mailbox_), name_(directory.name(id)) {}
   const std::string& name() const override { return name_; }
   const std::string& behavior() const override { return empty_; }
   const std::vector<std::string>& state_names() const override { return none_; }
@@ -53,7 +53,9 @@ public:
   MessagePort& messages() override { return port_; }
 
   std::uint32_t id_;
+  const AgentDirectory& directory_;
   Mailbox mailbox_;
+  InboxFiller inbox_;
   MailboxPort port_;
 
 private:
@@ -70,12 +72,15 @@ void exchange(std::vector<Agent*> agents, double now) {
       for (Agent* to : agents) {
         const bool addressed = m.broadcast ? to != from : std::find(m.to.begin(), m.to.end(), to->id_) != m.to.end();
         if (addressed)
-          to->mailbox_.inbox.push_back(
-              {std::make_shared<const SharedMessage>(SharedMessage{from->id_, m.topic, m.type_hash, now - 0.01, 0, m.bytes}), now});
+          to->inbox_.add(std::make_shared<const SharedMessage>(SharedMessage{from->id_, m.topic, m.type_hash, now - 0.01, 0, m.bytes}), now,
+                         from->directory_);
       }
     from->mailbox_.outbox.clear();
   }
-  for (Agent* a : agents) a->port_.accept();
+  for (Agent* a : agents) {
+    a->inbox_.hand_over(a->mailbox_);
+    a->port_.accept();
+  }
 }
 
 class Transceivers : public ::testing::Test {

@@ -3,6 +3,8 @@
 #include "frame_codec.hpp"
 #include "process.hpp"
 
+#include <ascari/plugin.hpp>
+
 #include <gtest/gtest.h>
 
 #include <arpa/inet.h>
@@ -331,7 +333,7 @@ TEST(AgentProcesses, StrangersOnThePortAreDisconnectedAndTheRunGoesOn) {
     wire::Hello hello{"agent", 999, {"r_1"}, "x", ""};
     wrong_abi.send_bytes(encoder.encode(wire::FrameType::hello, 0, 0, hello));
     const std::string reply = wrong_abi.read_until_closed();
-    EXPECT_NE(reply.find("plugin ABI 999, the server has 1"), std::string::npos);
+    EXPECT_NE(reply.find("plugin ABI 999, the server has " + std::to_string(ASCARI_PLUGIN_ABI_VERSION)), std::string::npos);
   }
   {
     RawClient steps_first(server.port);  // a stepping frame before any hello

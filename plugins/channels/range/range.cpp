@@ -222,8 +222,8 @@ public:
     reserve(n);
     classify(agents);
     if (placed_.empty()) return;  // nobody can be placed: nobody is restricted
+    if (unbounded_.size() == placed_.size()) return;  // no finite circle: nobody is restricted
     const double cell = cell_size(agents);
-    if (radii_.empty()) return;  // no finite circle: nobody is restricted
     grid_.build(agents, placed_, cell);
     const Area area = parameters_.area;
     const bool inverted = area == Area::receiver || area == Area::either || (area == Area::both && !unbounded_.empty());
@@ -302,12 +302,20 @@ private:
     merge_into(global_, unplaced_, unbounded_);
   }
 
-  // The median finite radius of the placed agents (the grid adjusts it to its box).
+  // The median finite radius of the placed agents (the grid adjusts it to its box). Radii
+  // come from the config, so it changes only when the placed agents do; any cell size gives
+  // the same result, only slower.
   double cell_size(std::span<const ascari::AgentView> agents) {
+    if (placed_ == cell_placed_) return cell_;
+    cell_placed_ = placed_;
+    cell_ = median_radius(agents);
+    return cell_;
+  }
+  double median_radius(std::span<const ascari::AgentView> agents) {
     radii_.clear();
     for (AgentId a : placed_)
       if (std::isfinite(agents[a].radius)) radii_.push_back(agents[a].radius);
-    if (radii_.empty()) return 1.0;  // no finite circle (updateFilter then has nothing to do)
+    if (radii_.empty()) return 1.0;
     const auto mid = radii_.begin() + static_cast<std::ptrdiff_t>(radii_.size() / 2);
     std::nth_element(radii_.begin(), mid, radii_.end());
     return *mid > 0 ? *mid : 1.0;
@@ -384,6 +392,8 @@ private:
   std::size_t reserved_ = 0;
   std::vector<AgentId> placed_, unplaced_, unbounded_, global_;
   std::vector<double> radii_;
+  std::vector<AgentId> cell_placed_;  // placed_ when cell_ was computed
+  double cell_ = 1.0;
   std::vector<AgentId> near_;  // scratch of size n for look-ups
   std::vector<AgentId> list_, tmp_;
   std::vector<std::uint8_t> sending_;  // per agent: it sends this step

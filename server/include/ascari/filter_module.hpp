@@ -53,10 +53,30 @@ struct AgentStates {
 // gets the table as the stages before it left it and may only take receivers away.
 class FilterTable {
 public:
+  // Everyone hears everyone. Only the rows restricted since the last reset are touched: a
+  // step's senders are a small part of a large world.
   void reset(std::size_t agents) {
-    everyone_.assign(agents, 1);
-    receivers_.resize(agents);
-    for (auto& r : receivers_) r.clear();
+    if (agents != everyone_.size()) {
+      everyone_.assign(agents, 1);
+      receivers_.resize(agents);
+      for (auto& r : receivers_) r.clear();
+      restricted_.clear();
+      return;
+    }
+    for (AgentId s : restricted_) {
+      everyone_[s] = 1;
+      receivers_[s].clear();
+    }
+    restricted_.clear();
+  }
+  // Becomes a copy of `other`, touching only the rows either has restricted.
+  void assign(const FilterTable& other) {
+    reset(other.size());
+    for (AgentId s : other.restricted_) {
+      everyone_[s] = 0;
+      receivers_[s] = other.receivers_[s];
+      restricted_.push_back(s);
+    }
   }
   std::size_t size() const { return everyone_.size(); }
   bool hears_everyone(AgentId sender) const { return everyone_[sender] != 0; }
@@ -73,6 +93,7 @@ public:
     if (everyone_[sender]) {
       r.assign(sorted.begin(), sorted.end());
       everyone_[sender] = 0;
+      restricted_.push_back(sender);
       return;
     }
     std::size_t kept = 0;
@@ -93,6 +114,7 @@ public:
 private:
   std::vector<std::uint8_t> everyone_;
   std::vector<std::vector<AgentId>> receivers_;
+  std::vector<AgentId> restricted_;  // the senders whose everyone_ is 0
 };
 
 // One message passing through the chain.
