@@ -42,6 +42,7 @@ add_subdirectory(comm)
 add_subdirectory(agent)
 add_subdirectory(server)
 add_subdirectory(plugins)
+add_subdirectory(firmware)
 
 if(ASCARI_BUILD_TESTS)
   enable_testing()

@@ -12,3 +12,8 @@ target_link_libraries(ascari_agent_process PUBLIC ascari_agent ascari_comm Boost
 add_executable(ascari-agent main.cpp)
 target_link_libraries(ascari-agent PRIVATE ascari_agent_process)
 install(TARGETS ascari-agent)
+
+# Real robots over a serial port: the host side of the protocol in firmware/ascari_robot.
+add_library(ascari_serial STATIC src/serial_robot.cpp src/serial_agent_io.cpp)
+target_include_directories(ascari_serial PUBLIC src ${PROJECT_SOURCE_DIR}/firmware/ascari_robot)
+target_link_libraries(ascari_serial PUBLIC Boost::headers Threads::Threads)

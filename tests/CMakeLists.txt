@@ -59,3 +59,5 @@ set_tests_properties(fuzz_frame_decoder_short PROPERTIES TIMEOUT 300 ENVIRONMENT
 # Server and agent processes on two hosts (network namespaces joined by veth), with a token.
 add_test(NAME distributed_two_hosts COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/distributed/two_hosts.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 set_tests_properties(distributed_two_hosts PROPERTIES TIMEOUT 120)
+
+add_subdirectory(hardware)
