@@ -1,6 +1,7 @@
 #include "agent_cli.hpp"
 
 #include "agent_process.hpp"
+#include "endpoint.hpp"
 #include "name_list.hpp"
 
 #include <CLI/CLI.hpp>
@@ -15,22 +16,14 @@ namespace {
 
 // "host:port", "host" or ":port"; [v6]:port too.
 void parse_server(const std::string& text, AgentProcessOptions& options) {
-  std::string host = text, port;
-  if (!text.empty() && text.front() == '[') {
-    const std::size_t close = text.find(']');
-    if (close == std::string::npos) throw CLI::ValidationError("--server", "missing ']' in '" + text + "'");
-    host = text.substr(1, close - 1);
-    if (close + 1 < text.size() && text[close + 1] == ':') port = text.substr(close + 2);
-  } else if (const std::size_t colon = text.rfind(':'); colon != std::string::npos) {
-    host = text.substr(0, colon);
-    port = text.substr(colon + 1);
-  }
-  if (!host.empty()) options.host = host;
-  if (!port.empty()) {
-    char* end = nullptr;
-    const long p = std::strtol(port.c_str(), &end, 10);
-    if (*end != '\0' || p < 1 || p > 65535) throw CLI::ValidationError("--server", "bad port '" + port + "' in '" + text + "'");
-    options.port = static_cast<std::uint16_t>(p);
+  const EndpointText parts = split_endpoint(text);
+  if (!text.empty() && text.front() == '[' && text.find(']') == std::string::npos)
+    throw CLI::ValidationError("--server", "missing ']' in '" + text + "'");
+  if (!parts.host.empty()) options.host = parts.host;
+  if (!parts.port.empty()) {
+    const std::optional<std::uint16_t> port = parse_port(parts.port);
+    if (!port) throw CLI::ValidationError("--server", "bad port '" + parts.port + "' in '" + text + "'");
+    options.port = *port;
   }
 }
 

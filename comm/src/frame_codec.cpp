@@ -47,6 +47,8 @@ const char* frame_type_name(FrameType type) {
     case FrameType::step_commands: return "step_commands";
     case FrameType::agent_failure: return "agent_failure";
     case FrameType::shutdown: return "shutdown";
+    case FrameType::state_report: return "state_report";
+    case FrameType::message: return "message";
   }
   return "unknown";
 }
@@ -69,7 +71,7 @@ FrameHeader decode_header(std::span<const std::uint8_t, header_size> in, std::ui
     throw ProtocolError("protocol version " + std::to_string(h.version) + ", this side speaks version " +
                         std::to_string(protocol_version));
   const std::uint16_t type = get16(in.data() + 6);
-  if (type < static_cast<std::uint16_t>(FrameType::hello) || type > static_cast<std::uint16_t>(FrameType::shutdown))
+  if (type < static_cast<std::uint16_t>(FrameType::hello) || type > static_cast<std::uint16_t>(FrameType::message))
     throw ProtocolError("unknown frame type " + std::to_string(type));
   h.type = static_cast<FrameType>(type);
   h.sender = get32(in.data() + 8);

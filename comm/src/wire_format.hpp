@@ -30,6 +30,9 @@ enum class FrameType : std::uint16_t {
   step_commands = 5,  // agent process -> server: their commands for that step
   agent_failure = 6,  // agent process -> server: a control law failed
   shutdown = 7,       // server -> peer: the run is over
+  // Real agents (SIMULATED: 0), one frame per UDP datagram, no handshake:
+  state_report = 8,   // a real agent or a localisation system -> server: an agent's measured state
+  message = 9,        // real agent -> real agent, real agent <-> server: one message
 };
 const char* frame_type_name(FrameType type);
 
@@ -209,6 +212,43 @@ struct Shutdown {
   template <class Archive> void serialize(Archive& a) {
     text(a, reason);
     a(failed);
+  }
+};
+
+// The measured state of a real agent, in its behaviour's state order. `time` is the reporter's
+// clock (seconds, any origin): a report older than the last one taken from the same agent is
+// ignored (datagrams may arrive out of order).
+struct StateReport {
+  std::string agent;
+  double time = 0;
+  std::vector<double> state;
+  template <class Archive> void serialize(Archive& a) {
+    text(a, agent);
+    a(time);
+    list(a, state);
+  }
+};
+
+// A message between real agents directly, or between a real agent and the server (which
+// routes it to or from simulated agents). Agents by name: the datagram stands alone.
+struct DirectMessage {
+  std::string sender;
+  std::string topic;
+  std::uint64_t type_hash = 0;
+  std::string type_name;
+  bool broadcast = true;
+  std::vector<std::string> to;  // when not a broadcast
+  double sent_at = 0;           // the sender's control time
+  std::vector<std::uint8_t> bytes;
+  template <class Archive> void serialize(Archive& a) {
+    text(a, sender);
+    text(a, topic);
+    a(type_hash);
+    text(a, type_name);
+    a(broadcast);
+    list(a, to);
+    a(sent_at);
+    list(a, bytes);
   }
 };
 

@@ -39,7 +39,10 @@ struct AgentConfig {
   std::string name;
   std::size_t behavior = 0;  // index into WorldConfig::behaviors
   std::vector<double> initial;
-  bool simulated = true;
+  bool simulated = true;  // SIMULATED: 0 - a real robot, running its own agent process in real time
+  std::string address;    // ADDRESS: a real agent's UDP endpoint HOST:PORT for messages; empty: none
+  SourceLocation address_where;
+  std::optional<Parameters> robot;  // ROBOT: how a real agent drives its robot; none: it emulates one
   CommunicationArea area;
   bool process = false;    // PROCESS: process - the control law runs in an ascari-agent process
   std::string controller;  // empty: no control law, commands stay zero
@@ -66,6 +69,7 @@ struct WorldConfig {
   std::optional<double> duration;
   std::uint64_t control_every = 1;  // CONTROL_PERIOD in steps
   std::uint64_t record_every = 1;   // RECORD_PERIOD in steps
+  double state_timeout = 0.5;       // STATE_TIMEOUT: seconds without a state report before a real agent is stale
   std::string on_agent_failure = "stop";  // ON_AGENT_FAILURE: stop | freeze
   NamedValues constants;            // numeric world variables, usable in expressions
   Parameters world;                 // every world variable

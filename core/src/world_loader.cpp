@@ -2,6 +2,7 @@
 // everything that is wrong. Accepts the paper's printed layout (a list whose item holds
 // `WORLD:` with empty value beside BEHAVIORS, DYNAMIC_MAP and AGENTS) and the nested one
 // (`WORLD:` a mapping holding them).
+#include "endpoint.hpp"
 #include "name_list.hpp"
 #include "random.hpp"
 #include "world.hpp"
@@ -22,10 +23,10 @@ namespace {
 
 const std::vector<std::string> world_keys = {"BEHAVIORS", "DYNAMIC_MAP",   "AGENTS",        "TIME_STEP", "INTEGRATOR",
                                              "SEED",      "DURATION",      "CONTROL_PERIOD", "RECORD_PERIOD",
-                                             "PROCESS",   "ON_AGENT_FAILURE", "COMMUNICATION"};
+                                             "PROCESS",   "ON_AGENT_FAILURE", "COMMUNICATION", "STATE_TIMEOUT"};
 const std::vector<std::string> behavior_keys = {"name", "states", "control_commands", "DYNAMIC_MAP", "dynamics"};
-const std::vector<std::string> agent_keys = {"agent",     "BEHAVIOR",   "INITIAL", "COMMUNICATION_AREA",
-                                             "SIMULATED", "CONTROLLER", "COUNT",   "PROCESS"};
+const std::vector<std::string> agent_keys = {"agent",     "BEHAVIOR",   "INITIAL", "COMMUNICATION_AREA", "SIMULATED",
+                                             "CONTROLLER", "COUNT",     "PROCESS", "ADDRESS",            "ROBOT"};
 // muparser's built-in functions and the ones expression.cpp adds, for "did you mean".
 const std::vector<std::string> function_names = {"sin",  "cos",   "tan",   "asin",  "acos",  "atan",  "sinh", "cosh",
                                                  "tanh", "asinh", "acosh", "atanh", "log2",  "log10", "log",  "ln",
@@ -433,6 +434,11 @@ private:
     }
     world_.control_every = steps_of(fields, "CONTROL_PERIOD", 1);
     world_.record_every = steps_of(fields, "RECORD_PERIOD", world_.control_every);
+    if (const Field* f = find(fields, "STATE_TIMEOUT")) {
+      const double d = number(f->value, "STATE_TIMEOUT");
+      if (!(d > 0) || !std::isfinite(d)) fail(f->value, "STATE_TIMEOUT: expected a positive number of seconds, got " + f->value.Scalar());
+      world_.state_timeout = d;
+    }
   }
 
   // One of a few names, with a "did you mean" for a near miss.
@@ -765,10 +771,21 @@ private:
       if (text == "1" || text == "true" || text == "yes") agent.simulated = true;
       else if (text == "0" || text == "false" || text == "no") agent.simulated = false;
       else fail(f->value, "SIMULATED: expected 1 (simulated) or 0 (a real robot), got '" + text + "'");
-      if (!agent.simulated)
-        fail(f->value, "agent '" + agent.name +
-                           "': SIMULATED: 0 (a real robot) is not supported yet: it needs the external state receiver, "
-                           "which comes with the hardware support");
+    }
+    if (const Field* f = find(af, "ADDRESS")) {
+      if (agent.simulated) fail(f->key_node, "ADDRESS of agent '" + agent.name + "': only a real agent (SIMULATED: 0) has an address");
+      agent.address = scalar(f->value, "ADDRESS");
+      agent.address_where = text_at(f->value);
+      if (!parse_endpoint(agent.address))
+        fail(f->value, "ADDRESS of agent '" + agent.name + "': expected HOST:PORT (a UDP port 1-65535), got '" +
+                           agent.address + "'");
+    }
+    if (const Field* f = find(af, "ROBOT")) {
+      if (agent.simulated) fail(f->key_node, "ROBOT of agent '" + agent.name + "': only a real agent (SIMULATED: 0) drives a robot");
+      if (!f->value.IsMap()) fail(f->value, "ROBOT of agent '" + agent.name + "': expected a map such as {serial: /dev/ttyACM0, baud: 115200}");
+      std::vector<Value::Entry> entries;
+      for (const Field& r : fields_of(f->value)) entries.push_back({r.key, to_value(r.value, world_.constants, nullptr)});
+      agent.robot = Parameters(Value(std::move(entries), at(f->value).str()), "ROBOT of agent '" + agent.name + "'");
     }
     agent.process = default_process_;
     if (const Field* f = find(af, "PROCESS")) agent.process = choice(f->value, "PROCESS", "mode", {"thread", "process"}) == "process";

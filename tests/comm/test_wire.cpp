@@ -55,6 +55,27 @@ TEST(Wire, PayloadsRoundTrip) {
   EXPECT_EQ(back.config_digest, hello.config_digest);
 }
 
+TEST(Wire, RealAgentDatagramsRoundTrip) {
+  FrameEncoder encoder;
+  const StateReport report{"r1", 12.5, {0.25, -1.0, 3.0}};
+  StateReport report_back;
+  decode_payload(encoder.encode(FrameType::state_report, 0, 0, report).subspan(header_size), report_back);
+  EXPECT_EQ(report_back.agent, "r1");
+  EXPECT_EQ(report_back.time, 12.5);
+  EXPECT_EQ(report_back.state, report.state);
+
+  const DirectMessage message{"r1", "beacon", 42, "Beacon", false, {"r2", "s_3"}, 1.5, {1, 2, 3}};
+  DirectMessage message_back;
+  const auto frame = encoder.encode(FrameType::message, 0, 0, message);
+  EXPECT_EQ(decode_header(header_of(frame), default_max_payload).type, FrameType::message);
+  decode_payload(frame.subspan(header_size), message_back);
+  EXPECT_EQ(message_back.sender, "r1");
+  EXPECT_EQ(message_back.to, message.to);
+  EXPECT_FALSE(message_back.broadcast);
+  EXPECT_EQ(message_back.type_hash, 42u);
+  EXPECT_EQ(message_back.bytes, message.bytes);
+}
+
 TEST(Wire, EncodingReusesItsBuffer) {
   FrameEncoder encoder;
   const StepCommands c{{{0, {1, 2}}, {1, {3, 4}}}};

@@ -1,5 +1,5 @@
-# expect: 16:16: agent 'Agent1': SIMULATED: 0 (a real robot) is not supported yet: it needs the external state receiver, which comes with the hardware support
-# Real robots are not supported yet.
+# expect: 16:5: ROBOT of agent 'Agent1': only a real agent (SIMULATED: 0) drives a robot
+# A simulated agent drives no robot.
 WORLD:
   BEHAVIORS:
   - name: unicycle
@@ -13,4 +13,4 @@ WORLD:
   - agent: Agent1
     BEHAVIOR: unicycle
     INITIAL: {x: 0, y: 0, theta: 0}
-    SIMULATED: 0
+    ROBOT: {serial: /dev/ttyACM0}
