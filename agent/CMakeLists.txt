@@ -6,8 +6,9 @@ target_include_directories(ascari_agent PUBLIC src)
 target_link_libraries(ascari_agent PUBLIC ascari_core)
 
 # An agent process: the client loop over TCP, and ascari-agent's command line.
-add_library(ascari_agent_process STATIC src/agent_process.cpp src/agent_cli.cpp)
-target_link_libraries(ascari_agent_process PUBLIC ascari_agent ascari_comm Boost::headers Threads::Threads PRIVATE CLI11::CLI11)
+# A real agent (SIMULATED: 0): the same control law in real time, over UDP, on a robot.
+add_library(ascari_agent_process STATIC src/agent_process.cpp src/agent_cli.cpp src/real_agent.cpp src/direct_link.cpp)
+target_link_libraries(ascari_agent_process PUBLIC ascari_agent ascari_comm ascari_serial Boost::headers Threads::Threads PRIVATE CLI11::CLI11)
 
 add_executable(ascari-agent main.cpp)
 target_link_libraries(ascari-agent PRIVATE ascari_agent_process)

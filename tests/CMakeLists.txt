@@ -34,6 +34,8 @@ add_dependencies(test_channels ideal range drop delay bandwidth beacon)
 ascari_add_test(test_transceiver comm/test_transceiver.cpp)
 ascari_add_test(test_messaging comm/test_messaging.cpp)
 add_dependencies(test_messaging ascari-agent)
+ascari_add_test(test_direct_links comm/test_direct_links.cpp)
+add_dependencies(test_direct_links ascari-agent beacon)
 
 # A message type cereal cannot serialise is refused at compile time, with a readable message.
 get_target_property(ascari_api_includes ascari_plugin_api INTERFACE_INCLUDE_DIRECTORIES)

@@ -70,16 +70,20 @@ AgentProcess::AgentProcess(const std::filesystem::path& config, std::vector<std:
     : config_path_(config), names_(std::move(agents)), options_(std::move(options)), log_(std::move(log)),
       world_(load_world_file(config)), digest_(file_digest(config)) {
   if (names_.empty()) throw ConfigError({config.string(), 0, 0}, "--agent: no agent named");
-  for (const std::string& name : names_) {
-    const bool known = std::any_of(world_.agents.begin(), world_.agents.end(), [&](const AgentConfig& a) { return a.name == name; });
-    if (!known) {
-      std::vector<std::string> all;
-      for (const AgentConfig& a : world_.agents) all.push_back(a.name);
-      const std::string hint = closest_match(name, all);
-      throw ConfigError({config.string(), 0, 0},
-                        "no agent '" + name + "' in this config" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
-    }
-  }
+  for (const std::string& name : names_) find_agent(world_, name, config);
+}
+
+const AgentConfig& find_agent(const WorldConfig& world, const std::string& name, const std::filesystem::path& config) {
+  const auto it = std::find_if(world.agents.begin(), world.agents.end(), [&](const AgentConfig& a) { return a.name == name; });
+  if (it != world.agents.end()) return *it;
+  std::vector<std::string> all;
+  for (const AgentConfig& a : world.agents) all.push_back(a.name);
+  const std::string hint = closest_match(name, all);
+  throw ConfigError({config.string(), 0, 0}, "no agent '" + name + "' in this config" + (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
+}
+
+bool AgentProcess::hosts_real_agent() const {
+  return std::any_of(names_.begin(), names_.end(), [&](const std::string& name) { return !find_agent(world_, name, config_path_).simulated; });
 }
 
 AgentProcess::~AgentProcess() = default;

@@ -35,6 +35,8 @@ public:
                std::function<void(const std::string&)> log);
   ~AgentProcess();
 
+  // Some of the named agents are real (SIMULATED: 0): they run as a RealAgent, not here.
+  bool hosts_real_agent() const;
   // Runs until the server shuts the run down (returns normally) or something fails: throws
   // AgentLinkError, or ControlLawError after telling the server.
   void run();
@@ -48,5 +50,8 @@ private:
   WorldConfig world_;
   std::string digest_;
 };
+
+// The agent of that name; throws ConfigError (with a "did you mean") naming the config.
+const AgentConfig& find_agent(const WorldConfig& world, const std::string& name, const std::filesystem::path& config);
 
 }  // namespace ascari
