@@ -67,6 +67,8 @@ public:
     };
     // Odometry starts from the INITIAL pose, so that the robot's states mean the same as in simulation.
     robot_.set_pose(initial("x"), initial("y"), initial("theta"));
+    // Frames in flight may predate the pose: the first one after the acknowledgement does not.
+    robot_.next_odometry();
     robot_.enable();
   }
   ~SerialDrive() override {

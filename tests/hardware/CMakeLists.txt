@@ -10,6 +10,11 @@ if(ASCARI_FIRMWARE_ELF AND TARGET ascari-robot-sim)
   target_compile_definitions(test_firmware_sim PRIVATE
     ASCARI_ROBOT_SIM="$<TARGET_FILE:ascari-robot-sim>" ASCARI_FIRMWARE_ELF="${ASCARI_FIRMWARE_ELF}")
   add_dependencies(test_firmware_sim ascari-robot-sim ascari_robot_firmware)
+  ascari_add_test(test_real_agent_robot test_real_agent_robot.cpp robot_bench.cpp)
+  target_link_libraries(test_real_agent_robot PRIVATE ascari_serial)
+  target_compile_definitions(test_real_agent_robot PRIVATE
+    ASCARI_ROBOT_SIM="$<TARGET_FILE:ascari-robot-sim>" ASCARI_FIRMWARE_ELF="${ASCARI_FIRMWARE_ELF}")
+  add_dependencies(test_real_agent_robot ascari-robot-sim ascari_robot_firmware ascari-agent)
 else()
   message(STATUS "no firmware or no libsimavr: the firmware-in-simavr tests are not built")
 endif()
