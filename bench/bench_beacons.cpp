@@ -1,9 +1,10 @@
 // Communication at scale (issue 4, section 7), printed one figure per line:
 //   rtf      10,000 beacons (unicycles, beacon every 0.1 s, offsets spread over the period)
 //            at random in 1 km x 1 km, COMMUNICATION_AREA circle(10), COMMUNICATION [range],
-//            TIME_STEP 0.01: real-time factor and deliveries/s with 1 and 2 engine threads;
-//            the same with every beacon sending in the same step (no offsets); and, for
-//            reference, the same beacons never sending (1 thread)
+//            TIME_STEP 0.01, control at every step: real-time factor and deliveries/s with 1
+//            and 2 engine threads; the same with every beacon sending in the same step (no
+//            offsets); for reference, the same beacons never sending (1 thread); and (also
+//            as part 10hz) the control laws at the beacons' rate, CONTROL_PERIOD 0.1
 //   startup  that world: seconds from config text to the first step done (parse_world +
 //            PluginLoader + Engine construction + one step), and each part
 //   cost     ns of wall time per delivered message (whole steps / deliveries) for N = 300,
@@ -46,10 +47,12 @@ double since(Clock::time_point start) { return std::chrono::duration<double>(Clo
 // circles (v 1 m/s, w 0.1 rad/s, radius 10 m), so the positions the range stage sees change at
 // every step.
 const std::string spread = "'0.1*i/N'", none = "0", silent = "1000000";
-std::string beacon_world(std::size_t agents, double side, const std::string& offset, const std::string& communication) {
+std::string beacon_world(std::size_t agents, double side, const std::string& offset, const std::string& communication,
+                         double control_period = 0.01) {
   std::string text = fmt::format(R"(
 WORLD:
   TIME_STEP: 0.01
+  CONTROL_PERIOD: {}
   SEED: 1
   N: {}
   SIDE: {}
@@ -71,7 +74,7 @@ WORLD:
     offset: {}
   COMMUNICATION:
 )",
-                                 agents, side, offset);
+                                 control_period, agents, side, offset);
   text += communication;
   return text;
 }
@@ -194,6 +197,19 @@ void startup(Figures& f) {
   f.add("startup 10000 beacons: first step", S(t3 - t2).count(), "{:.4f} s");
 }
 
+// Control laws at the beacons' own rate, 10 Hz (CONTROL_PERIOD 0.1, TIME_STEP 0.01): the
+// dynamics are integrated at every step, the control laws and the messages run every tenth.
+void real_time_10hz(Figures& f, double seconds) {
+  const std::string text = beacon_world(10000, 1000, none, range_only, 0.1);
+  for (unsigned threads : {1u, 2u}) {
+    const Rate r = measure(text, threads, seconds);
+    const std::string name = fmt::format("10000 beacons, control at 10 Hz, {} thread{}", threads, threads == 1 ? "" : "s");
+    f.add(name + ": real-time factor (target >= 10x)", r.rtf, "{:.2f}x");
+    f.add(name + ": deliveries/s", r.deliveries_per_s / 1e6, "{:.3f} M/s");
+    f.add(name + ": time per step", r.us_per_step, "{:.0f} us");
+  }
+}
+
 // only_offset: just that case, on only_threads threads (for profiling).
 void real_time(Figures& f, double seconds, const std::string* only_offset = nullptr, unsigned only_threads = 0) {
   for (const std::string& offset : {spread, none, silent}) {
@@ -265,6 +281,7 @@ int main(int argc, char** argv) {
     // Start-up first, while no plugin of the run has been loaded yet.
     if (wants("startup")) startup(f);
     if (wants("rtf")) real_time(f, seconds);
+    if (wants("rtf") || wants("10hz")) real_time_10hz(f, seconds);
     if (wants("cost")) cost(f, seconds);
     for (unsigned threads : {1u, 2u}) {
       if (wants(fmt::format("spread{}", threads).c_str())) real_time(f, seconds, &spread, threads);

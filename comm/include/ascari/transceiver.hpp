@@ -127,6 +127,10 @@ public:
   Receiver(AgentSetup& agent, std::string topic) : port_(&agent.messages()), topic_(std::move(topic)) {
     detail::check_serializable<T>();
     id_ = port_->open_topic(topic_, detail::type_tag<T>());
+    // Room for a few messages now, next to the rest of the agent in memory, rather than at the
+    // first message, wherever the heap has room then: with thousands of agents the step runs
+    // faster when each agent's objects are together.
+    received_.reserve(4);
   }
 
   // The messages delivered since the last call, oldest first. The vector is the receiver's
@@ -135,7 +139,6 @@ public:
     const std::span<const IncomingMessage> incoming = port_->take(id_);
     received_.resize(incoming.size());
     if (incoming.empty()) return received_;
-    if (!decoder_) decoder_ = std::make_unique<Decoder>();
     for (std::size_t i = 0; i < incoming.size(); ++i) {
       const IncomingMessage& in = incoming[i];
       Message<T>& m = received_[i];
@@ -153,8 +156,8 @@ public:
   const std::string& topic() const { return topic_; }
 
 private:
-  // Built once, at the first message: a std::istream costs more to make than a small message
-  // to decode. On the heap, so that the receiver stays movable.
+  // Built once: a std::istream costs more to make than a small message to decode. On the heap,
+  // so that the receiver stays movable.
   struct Decoder {
     detail::ByteSource source;
     std::istream stream{&source};
@@ -163,7 +166,7 @@ private:
   std::string topic_;
   std::uint32_t id_ = 0;
   std::vector<Message<T>> received_;
-  std::unique_ptr<Decoder> decoder_;
+  std::unique_ptr<Decoder> decoder_ = std::make_unique<Decoder>();
 };
 
 // A sender and a receiver on the same topic: what an agent usually wants.

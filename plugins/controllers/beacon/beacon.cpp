@@ -107,6 +107,7 @@ public:
     gaps_out_ = find(commands, "beacon_gaps");
 
     channel_ = std::make_unique<ascari::Transceiver<BeaconMessage>>(agent, parameters_.topic);
+    next_counter_.reserve(8);  // now, next to the rest of this agent in memory
     message_.padding.assign(parameters_.payload, 0xa5);
     reset();
   }
