@@ -30,7 +30,7 @@ ascari_add_test(test_config config/test_world_loader.cpp config/test_bad_configs
 ascari_add_test(test_engine server/test_engine.cpp server/test_cli.cpp)
 ascari_add_test(test_wire comm/test_wire.cpp)
 ascari_add_test(test_channels channels/test_channel_models.cpp channels/test_channel_runs.cpp channels/allocation_counter.cpp)
-add_dependencies(test_channels ideal range drop delay bandwidth beacon)
+add_dependencies(test_channels ideal range drop delay bandwidth burst_loss beacon)
 ascari_add_test(test_transceiver comm/test_transceiver.cpp)
 ascari_add_test(test_messaging comm/test_messaging.cpp)
 add_dependencies(test_messaging ascari-agent)
@@ -48,6 +48,8 @@ set_tests_properties(transceiver_refuses_unserializable_types PROPERTIES
   WILL_FAIL FALSE PASS_REGULAR_EXPRESSION "T must be serializable by cereal")
 ascari_add_test(test_agent_processes server/test_agent_processes.cpp)
 add_dependencies(test_agent_processes ascari-agent ascari-launch)
+ascari_add_test(test_real_agents server/test_real_agents.cpp)
+add_dependencies(test_real_agents ascari-agent beacon)
 
 # A control law built out of tree against the installed package (find_package(ascari)).
 add_test(NAME out_of_tree_control_law COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/check.sh ${PROJECT_BINARY_DIR})
@@ -63,3 +65,5 @@ add_test(NAME distributed_two_hosts COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/distribu
 set_tests_properties(distributed_two_hosts PROPERTIES TIMEOUT 120)
 
 add_subdirectory(hardware)
+add_subdirectory(viewer)
+add_subdirectory(gui)

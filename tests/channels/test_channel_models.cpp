@@ -178,7 +178,8 @@ TEST(Channels, EachBundledChannelDescribesItselfWithItsParameters) {
       {"range", {"area"}},
       {"drop", {"probability"}},
       {"delay", {"mean", "jitter"}},
-      {"bandwidth", {"sender_rate", "receiver_rate", "queue", "overhead"}}};
+      {"bandwidth", {"sender_rate", "receiver_rate", "queue", "overhead"}},
+      {"burst_loss", {"p_good_bad", "p_bad_good", "loss_good", "loss_bad"}}};
   for (const auto& [name, keys] : expected) {
     const PluginDescription d = loader().open(name, PluginKind::channel)->description();
     EXPECT_EQ(d.name, name);
@@ -482,6 +483,82 @@ TEST(Drop, ParameterErrorsNameTheirPlace) {
   EXPECT_EQ(init_error("drop", {{"probability", "1.5"}}), "w.yaml:3:7: probability must be between 0 and 1, got 1.5");
   EXPECT_EQ(init_error("drop", {{"probability", "-0.1"}}), "w.yaml:3:7: probability must be between 0 and 1, got -0.1");
   EXPECT_EQ(init_error("drop", {{"probability", "often"}}), "w.yaml:3:7: probability: expected a number between 0 and 1, got 'often'");
+}
+
+// ---------------------------------------------------------------------------------------
+// burst_loss
+
+// The decisions on one link, message after message.
+std::vector<bool> link_losses(FilterModule& stage, AgentId sender, AgentId receiver, std::size_t messages, std::string* reason = nullptr) {
+  const std::vector<std::uint8_t> bytes(8, 0);
+  std::vector<bool> out;
+  Verdict v;
+  for (std::uint64_t id = 0; id < messages; ++id) {
+    v.reset(0);
+    stage.forward(MessageInfo{id, sender, true, "t", "T", bytes, 0.0, id}, receiver, v);
+    out.push_back(v.dropped());
+    if (v.dropped() && reason) *reason = v.reason();
+  }
+  return out;
+}
+
+TEST(BurstLoss, LossRateAndBurstLengthAreTheChainsOwn) {
+  // Bad a fraction 0.04 / (0.04 + 0.2) = 1/6 of the time; bad spells of 1 / 0.2 = 5 messages.
+  auto burst = stage("burst_loss", {{"p_good_bad", "0.04"}, {"p_bad_good", "0.2"}}, 21);
+  std::size_t lost = 0, bursts = 0, total = 0;
+  for (AgentId r = 1; r <= 20; ++r) {
+    const std::vector<bool> d = link_losses(*burst, 0, r, 5000);
+    total += d.size();
+    for (std::size_t k = 0; k < d.size(); ++k) {
+      lost += d[k];
+      bursts += d[k] && (k == 0 || !d[k - 1]);
+    }
+  }
+  const double rate = static_cast<double>(lost) / static_cast<double>(total);
+  EXPECT_NEAR(rate, 1.0 / 6.0, 0.01);
+  EXPECT_NEAR(static_cast<double>(lost) / static_cast<double>(bursts), 5.0, 0.3) << "mean burst length";
+  // Independent losses at the same rate would make bursts of 1 / (1 - 1/6) = 1.2 messages.
+}
+
+TEST(BurstLoss, TheLossesOfEachStateApply) {
+  std::string reason;
+  auto never_bad = stage("burst_loss", {{"p_good_bad", "0"}, {"loss_good", "0.25"}}, 3);
+  const std::vector<bool> good = link_losses(*never_bad, 2, 5, 20000, &reason);
+  EXPECT_NEAR(static_cast<double>(std::count(good.begin(), good.end(), true)), 5000, 4 * std::sqrt(20000 * 0.25 * 0.75));
+  EXPECT_EQ(reason, "burst loss (good state)");
+  auto always_bad = stage("burst_loss", {{"p_good_bad", "1"}, {"p_bad_good", "0"}, {"loss_bad", "1"}}, 3);
+  const std::vector<bool> bad = link_losses(*always_bad, 2, 5, 100, &reason);
+  EXPECT_EQ(std::count(bad.begin(), bad.end(), true), 100);
+  EXPECT_EQ(reason, "burst loss (bad state)");
+}
+
+TEST(BurstLoss, ALinksLossesDependOnlyOnItsOwnMessages) {
+  auto alone = stage("burst_loss", {{"p_good_bad", "0.1"}, {"p_bad_good", "0.3"}}, 8);
+  auto busy = stage("burst_loss", {{"p_good_bad", "0.1"}, {"p_bad_good", "0.3"}}, 8);
+  const std::vector<bool> a = link_losses(*alone, 3, 8, 300);
+  std::vector<bool> b;
+  const std::vector<std::uint8_t> bytes(8, 0);
+  Verdict v;
+  for (std::uint64_t id = 0; id < 300; ++id) {
+    for (AgentId other : {4u, 9u}) {  // the same sender to others, and the reverse link
+      v.reset(0);
+      busy->forward(MessageInfo{id, 3, true, "t", "T", bytes, 0.0, id}, other, v);
+      v.reset(0);
+      busy->forward(MessageInfo{id, 8, true, "t", "T", bytes, 0.0, id}, 3, v);
+    }
+    v.reset(0);
+    busy->forward(MessageInfo{id, 3, true, "t", "T", bytes, 0.0, id}, 8, v);
+    b.push_back(v.dropped());
+  }
+  EXPECT_EQ(a, b);
+  auto other_seed = stage("burst_loss", {{"p_good_bad", "0.1"}, {"p_bad_good", "0.3"}}, 9);
+  EXPECT_NE(link_losses(*other_seed, 3, 8, 300), a);
+}
+
+TEST(BurstLoss, ParameterErrorsNameTheirPlace) {
+  EXPECT_EQ(init_error("burst_loss", {{"p_good_bad", "2"}}), "w.yaml:3:7: p_good_bad must be between 0 and 1, got 2");
+  EXPECT_EQ(init_error("burst_loss", {{"p_bad_good", "0.1"}, {"loss_bad", "all"}}),
+            "w.yaml:4:7: loss_bad: expected a number between 0 and 1, got 'all'");
 }
 
 // ---------------------------------------------------------------------------------------

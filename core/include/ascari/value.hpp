@@ -188,6 +188,19 @@ public:
     if (const Value* v = map_.find(key)) return v->as<T>();
     return fallback;
   }
+  // The number `key` in [lo, hi], or `fallback` when it is absent; a text, a list or a number
+  // out of range fails at its place in the config ("p: expected a number between 0 and 1").
+  double number_in(std::string_view key, double fallback, double lo, double hi) const {
+    const Value* v = map_.find(key);
+    if (!v) return fallback;
+    const std::string range = Value::format_number(lo) + " and " + Value::format_number(hi);
+    if (!v->is_number())
+      v->fail(std::string(key) + ": expected a number between " + range + ", got " +
+              (v->is_scalar() ? "'" + v->as_string() + "'" : std::string("a list or map")));
+    const double x = v->as_number();
+    if (!(x >= lo && x <= hi)) v->fail(std::string(key) + " must be between " + range + ", got " + Value::format_number(x));
+    return x;
+  }
   std::vector<std::string> keys() const {
     std::vector<std::string> out;
     if (map_.is_map())

@@ -37,13 +37,7 @@ public:
   }
 
   void init(const ascari::ChannelSetup& setup) override {
-    if (const ascari::Value* v = setup.parameters.find("probability")) {
-      if (!v->is_number())
-        v->fail("probability: expected a number between 0 and 1, got " + (v->is_scalar() ? "'" + v->as_string() + "'" : std::string("a list or map")));
-      const double p = v->as_number();
-      if (!(p >= 0.0 && p <= 1.0)) v->fail("probability must be between 0 and 1, got " + ascari::Value::format_number(p));
-      parameters_.probability = p;
-    }
+    parameters_.probability = setup.parameters.number_in("probability", parameters_.probability, 0.0, 1.0);
     random_ = ascari::LinkRandom(setup.seed);
   }
 
