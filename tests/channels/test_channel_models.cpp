@@ -179,7 +179,9 @@ TEST(Channels, EachBundledChannelDescribesItselfWithItsParameters) {
       {"drop", {"probability"}},
       {"delay", {"mean", "jitter"}},
       {"bandwidth", {"sender_rate", "receiver_rate", "queue", "overhead"}},
-      {"burst_loss", {"p_good_bad", "p_bad_good", "loss_good", "loss_bad"}}};
+      {"burst_loss", {"p_good_bad", "p_bad_good", "loss_good", "loss_bad"}},
+      {"radio",
+       {"tx_power", "reference_loss", "reference_distance", "exponent", "shadowing", "noise_floor", "sensitivity", "modulation", "overhead"}}};
   for (const auto& [name, keys] : expected) {
     const PluginDescription d = loader().open(name, PluginKind::channel)->description();
     EXPECT_EQ(d.name, name);
@@ -559,6 +561,87 @@ TEST(BurstLoss, ParameterErrorsNameTheirPlace) {
   EXPECT_EQ(init_error("burst_loss", {{"p_good_bad", "2"}}), "w.yaml:3:7: p_good_bad must be between 0 and 1, got 2");
   EXPECT_EQ(init_error("burst_loss", {{"p_bad_good", "0.1"}, {"loss_bad", "all"}}),
             "w.yaml:4:7: loss_bad: expected a number between 0 and 1, got 'all'");
+}
+
+// ---------------------------------------------------------------------------------------
+// radio
+
+// The fraction of `messages` messages of `bytes` bytes lost from agent 0 at the origin to
+// agent 1 at distance d, and the last reason.
+struct RadioOutcome {
+  double lost = 0;
+  std::string reason;
+};
+RadioOutcome radio_losses(FilterModule& radio, double d, std::size_t bytes, int messages = 20000) {
+  World w(3);
+  w.place(0, 0, 0, inf);
+  w.place(1, d, 0, inf);
+  w.views[2].x = w.views[2].y = nan;  // no position
+  FilterTable table;
+  table.reset(3);
+  radio.updateFilter(w.snapshot(), table);
+  EXPECT_TRUE(table.hears_everyone(0)) << "radio decides per message, not in the table";
+  const std::vector<std::uint8_t> payload(bytes, 0);
+  RadioOutcome out;
+  Verdict v;
+  int lost = 0;
+  for (int k = 0; k < messages; ++k) {
+    const MessageInfo m{static_cast<std::uint64_t>(k), 0, true, "t", "T", payload, 0.0, 0};
+    v.reset(0);
+    radio.forward(m, 1, v);
+    lost += v.dropped();
+    if (v.dropped()) out.reason = v.reason();
+    v.reset(0);
+    radio.forward(m, 2, v);
+    EXPECT_FALSE(v.dropped()) << "an agent with no position is not restricted";
+  }
+  out.lost = lost / static_cast<double>(messages);
+  return out;
+}
+
+// The formula of plugins/channels/radio/radio.cpp, written again.
+double expected_per(double d, std::size_t bytes, bool qpsk, double overhead = 16) {
+  const double received = 0 - 40 - 27 * std::log10(std::max(d, 1.0));
+  const double snr = std::pow(10.0, (received + 95) / 10);
+  const double ber = 0.5 * std::erfc(std::sqrt(qpsk ? snr / 2 : snr));
+  return 1 - std::pow(1 - ber, 8 * (static_cast<double>(bytes) + overhead));
+}
+
+TEST(Radio, PacketErrorRateFollowsTheLinkBudget) {
+  for (const bool qpsk : {false, true})
+    for (const double d : {20.0, 50.0, 60.0, 70.0}) {
+      auto radio = stage("radio", {{"shadowing", "0"}, {"modulation", qpsk ? "qpsk" : "bpsk"}, {"sensitivity", "-1000"}}, 4);
+      const double per = expected_per(d, 20, qpsk);
+      const RadioOutcome o = radio_losses(*radio, d, 20);
+      EXPECT_NEAR(o.lost, per, 4 * std::sqrt(per * (1 - per) / 20000) + 1e-9) << "d = " << d << (qpsk ? " qpsk" : " bpsk");
+      if (o.lost > 0) {
+        EXPECT_EQ(o.reason, "packet error");
+      }
+    }
+  // Longer messages fail more often at the same distance.
+  auto radio = stage("radio", {{"shadowing", "0"}}, 4);
+  EXPECT_GT(radio_losses(*radio, 55, 200).lost, radio_losses(*radio, 55, 10).lost + 0.1);
+}
+
+TEST(Radio, SensitivityIsACutOffAndShadowingBlursIt) {
+  // Received power is -80 dBm at 10^(40/27) = 30.4 m.
+  auto sharp = stage("radio", {{"shadowing", "0"}, {"sensitivity", "-80"}, {"noise_floor", "-200"}}, 2);
+  EXPECT_EQ(radio_losses(*sharp, 29, 20, 1000).lost, 0.0);
+  const RadioOutcome beyond = radio_losses(*sharp, 32, 20, 1000);
+  EXPECT_EQ(beyond.lost, 1.0);
+  EXPECT_EQ(beyond.reason, "below sensitivity");
+  // With 6 dB of shadowing, at 25 m (-77.7 dBm, 2.3 dB above the cut-off) a message is lost
+  // when the shadowing exceeds 2.3 dB: Q(2.3 / 6) = 0.35.
+  auto blurred = stage("radio", {{"shadowing", "6"}, {"sensitivity", "-80"}, {"noise_floor", "-200"}}, 2);
+  const double margin = -40 - 27 * std::log10(25.0) + 80;
+  const double p = 0.5 * std::erfc(margin / 6 / std::sqrt(2.0));
+  EXPECT_NEAR(radio_losses(*blurred, 25, 20).lost, p, 4 * std::sqrt(p * (1 - p) / 20000));
+}
+
+TEST(Radio, ParameterErrorsNameTheirPlace) {
+  EXPECT_EQ(init_error("radio", {{"modulation", "fsk"}}), "w.yaml:3:7: modulation must be bpsk or qpsk, got 'fsk'");
+  EXPECT_EQ(init_error("radio", {{"shadowing", "-1"}}), "w.yaml:3:7: shadowing must be between 0 and 1000, got -1");
+  EXPECT_EQ(init_error("radio", {{"exponent", "steep"}}), "w.yaml:3:7: exponent: expected a number between 0 and 100, got 'steep'");
 }
 
 // ---------------------------------------------------------------------------------------

@@ -615,10 +615,19 @@ TEST(WorldLoader, SimulatedAcceptsOneAndTrue) {
   EXPECT_TRUE(world.agents[1].simulated);
 }
 
-TEST(WorldLoader, SimulatedZeroIsRefusedForNow) {
-  EXPECT_EQ(error_of(unicycle_world("  - {agent: a, BEHAVIOR: unicycle, INITIAL: {x: 0, y: 0, theta: 0}, SIMULATED: 0}\n")),
-            "test.yaml:11:80: agent 'a': SIMULATED: 0 (a real robot) is not supported yet: it needs the external state "
-            "receiver, which comes with the hardware support");
+TEST(WorldLoader, ARealAgentHasItsAddressAndRobot) {
+  const WorldConfig world = parse(unicycle_world(
+      "  - {agent: a, BEHAVIOR: unicycle, INITIAL: {x: 0, y: 0, theta: 0}, SIMULATED: 0, ADDRESS: '10.0.0.7:7460',\n"
+      "     ROBOT: {serial: /dev/ttyACM0, baud: 57600}}\n"
+      "  - {agent: b, BEHAVIOR: unicycle, INITIAL: {x: 0, y: 0, theta: 0}}\n"));
+  EXPECT_FALSE(world.agents[0].simulated);
+  EXPECT_EQ(world.agents[0].address, "10.0.0.7:7460");
+  ASSERT_TRUE(world.agents[0].robot.has_value());
+  EXPECT_EQ(world.agents[0].robot->get<std::string>("serial"), "/dev/ttyACM0");
+  EXPECT_EQ(world.agents[0].robot->get<unsigned>("baud"), 57600u);
+  EXPECT_TRUE(world.agents[1].simulated);
+  EXPECT_FALSE(world.agents[1].robot.has_value());
+  EXPECT_DOUBLE_EQ(world.state_timeout, 0.5);
 }
 
 TEST(WorldLoader, ADynamicsPluginInsteadOfAMap) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
@@ -95,13 +96,11 @@ public:
   }
 
   static std::string format_number(double x) {
-    // Shortest text that reads back as the same double, independent of the locale.
+    // Shortest text that reads back as the same double ("100", not "1e+02"), independent of
+    // the locale.
     char buffer[32];
-    for (int precision = 1; precision <= 17; ++precision) {
-      std::snprintf(buffer, sizeof buffer, "%.*g", precision, x);
-      if (std::strtod(buffer, nullptr) == x) break;
-    }
-    return buffer;
+    const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
+    return std::string(buffer, result.ptr);
   }
 
 private:

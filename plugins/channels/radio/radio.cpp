@@ -1,0 +1,138 @@
+// radio: a message gets through as a radio link budget says. For a sender and a receiver d
+// metres apart (their states x and y):
+//
+//   path loss    PL(d) = reference_loss + 10 exponent log10(max(d, reference_distance) / reference_distance) + X
+//                (dB; X ~ Normal(0, shadowing) dB, log-normal shadowing, drawn per message and link)
+//   received     P = tx_power - PL(d)                                    (dBm)
+//   SNR          P - noise_floor                                          (dB, as Eb/N0 for bpsk, Es/N0 for qpsk)
+//   bit errors   bpsk: BER = Q(sqrt(2 SNR)) = erfc(sqrt(SNR)) / 2;  qpsk (Gray): BER = erfc(sqrt(SNR / 2)) / 2
+//   packet       PER = 1 - (1 - BER)^(8 (bytes + overhead)), bytes = the message's serialized size
+//
+// A message whose received power is below `sensitivity` is dropped ("below sensitivity"),
+// else with probability PER ("packet error"). Agents that have no position pass unhindered.
+//
+// Parameters (defaults: a 2.4 GHz low-power radio indoors):
+//   tx_power            0     transmit power, dBm
+//   reference_loss      40    path loss at the reference distance, dB
+//   reference_distance  1     m (> 0); closer than this counts as this close
+//   exponent            2.7   path-loss exponent (2 free space, 2.7-3.5 indoors)
+//   shadowing           4     standard deviation of the log-normal shadowing, dB (>= 0)
+//   noise_floor         -95   noise power at the receiver, dBm
+//   sensitivity         -100  dBm; received power below it is never decoded (-1000: no cut-off)
+//   modulation          bpsk  bpsk or qpsk
+//   overhead            16    bytes the radio adds to each message (headers, CRC)
+//
+// Example: COMMUNICATION: [{plugin: radio, exponent: 3, shadowing: 6}]
+//
+// Reproducibility: three uniform draws per message and link (two for the shadowing, by
+// Box-Muller, one for the error) from ascari::LinkRandom with this stage's seed, whatever the
+// outcome.
+#include <ascari/filter_module.hpp>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <span>
+#include <string>
+
+namespace {
+
+enum class Modulation { bpsk, qpsk };
+
+struct RadioParameters {
+  double tx_power = 0;
+  double reference_loss = 40;
+  double reference_distance = 1;
+  double exponent = 2.7;
+  double shadowing = 4;
+  double noise_floor = -95;
+  double sensitivity = -100;
+  Modulation modulation = Modulation::bpsk;
+  double overhead = 16;
+};
+
+class Radio : public ascari::FilterModule {
+public:
+  static ascari::PluginDescription describe() {
+    const RadioParameters d;
+    using ascari::Value;
+    return {"radio",
+            "1.0",
+            "Log-distance path loss with log-normal shadowing, received power -> SNR -> bit error rate (BPSK or QPSK) -> "
+            "packet error rate from the message's serialized size; an optional sensitivity cut-off.",
+            {{"tx_power", Value::format_number(d.tx_power), "transmit power (dBm)"},
+             {"reference_loss", Value::format_number(d.reference_loss), "path loss at the reference distance (dB)"},
+             {"reference_distance", Value::format_number(d.reference_distance), "reference distance (m, > 0)"},
+             {"exponent", Value::format_number(d.exponent), "path-loss exponent (2: free space; 2.7-3.5: indoors)"},
+             {"shadowing", Value::format_number(d.shadowing), "standard deviation of the log-normal shadowing (dB, >= 0)"},
+             {"noise_floor", Value::format_number(d.noise_floor), "noise power at the receiver (dBm)"},
+             {"sensitivity", Value::format_number(d.sensitivity), "received power below which nothing is decoded (dBm)"},
+             {"modulation", "bpsk", "bpsk or qpsk (Gray coded)"},
+             {"overhead", Value::format_number(d.overhead), "bytes the radio adds to each message"}}};
+  }
+
+  void init(const ascari::ChannelSetup& setup) override {
+    const ascari::Parameters& p = setup.parameters;
+    constexpr double any = 1e6;  // dB and dBm values beyond any radio
+    RadioParameters& r = parameters_;
+    r.tx_power = p.number_in("tx_power", r.tx_power, -any, any);
+    r.reference_loss = p.number_in("reference_loss", r.reference_loss, -any, any);
+    r.reference_distance = p.number_in("reference_distance", r.reference_distance, 1e-9, any);
+    r.exponent = p.number_in("exponent", r.exponent, 0, 100);
+    r.shadowing = p.number_in("shadowing", r.shadowing, 0, 1000);
+    r.noise_floor = p.number_in("noise_floor", r.noise_floor, -any, any);
+    r.sensitivity = p.number_in("sensitivity", r.sensitivity, -any, any);
+    r.overhead = p.number_in("overhead", r.overhead, 0, 1e9);
+    if (const ascari::Value* v = p.find("modulation")) {
+      const std::string m = v->is_scalar() ? v->as_string() : std::string();
+      if (m == "bpsk") {
+        r.modulation = Modulation::bpsk;
+      } else if (m == "qpsk") {
+        r.modulation = Modulation::qpsk;
+      } else {
+        v->fail("modulation must be bpsk or qpsk, got " + (v->is_scalar() ? "'" + m + "'" : std::string("a list or map")));
+      }
+    }
+    random_ = ascari::LinkRandom(setup.seed);
+  }
+
+  // Only the positions: which links pass depends on each message's draw and size.
+  void updateFilter(const ascari::AgentStates& states, ascari::FilterTable&) override { agents_ = states.agents; }
+
+  void forward(const ascari::MessageInfo& message, ascari::AgentId receiver, ascari::Verdict& verdict) override {
+    // Always three draws, so that a link's stream position is simply its number of messages.
+    const double u1 = random_.uniform(message.sender, receiver), u2 = random_.uniform(message.sender, receiver),
+                 u3 = random_.uniform(message.sender, receiver);
+    if (message.sender >= agents_.size() || receiver >= agents_.size()) return;
+    const ascari::AgentView &s = agents_[message.sender], &r = agents_[receiver];
+    const double d = std::hypot(r.x - s.x, r.y - s.y);
+    if (!std::isfinite(d)) return;
+    const double shadow = parameters_.shadowing * std::sqrt(-2.0 * std::log1p(-u1)) * std::cos(2.0 * std::numbers::pi * u2);
+    const double power = received_power(d) - shadow;
+    if (power < parameters_.sensitivity) {
+      verdict.drop("below sensitivity");
+      return;
+    }
+    if (u3 < packet_error_rate(power - parameters_.noise_floor, message.bytes.size())) verdict.drop("packet error");
+  }
+
+private:
+  double received_power(double d) const {
+    const RadioParameters& r = parameters_;
+    return r.tx_power - r.reference_loss - 10.0 * r.exponent * std::log10(std::max(d, r.reference_distance) / r.reference_distance);
+  }
+  double packet_error_rate(double snr_db, std::size_t bytes) const {
+    const double snr = std::pow(10.0, snr_db / 10.0);
+    const double ber = 0.5 * std::erfc(std::sqrt(parameters_.modulation == Modulation::bpsk ? snr : snr / 2.0));
+    const double bits = 8.0 * (static_cast<double>(bytes) + parameters_.overhead);
+    return -std::expm1(bits * std::log1p(-ber));  // 1 - (1 - ber)^bits, accurate for tiny ber
+  }
+
+  RadioParameters parameters_;
+  ascari::LinkRandom random_;
+  std::span<const ascari::AgentView> agents_;
+};
+
+}  // namespace
+
+ASCARI_PLUGIN(Radio)
