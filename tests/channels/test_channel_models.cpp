@@ -181,7 +181,8 @@ TEST(Channels, EachBundledChannelDescribesItselfWithItsParameters) {
       {"bandwidth", {"sender_rate", "receiver_rate", "queue", "overhead"}},
       {"burst_loss", {"p_good_bad", "p_bad_good", "loss_good", "loss_bad"}},
       {"radio",
-       {"tx_power", "reference_loss", "reference_distance", "exponent", "shadowing", "noise_floor", "sensitivity", "modulation", "overhead"}}};
+       {"tx_power", "reference_loss", "reference_distance", "exponent", "shadowing", "noise_floor", "sensitivity", "modulation", "overhead"}},
+      {"schedule", {"events"}}};
   for (const auto& [name, keys] : expected) {
     const PluginDescription d = loader().open(name, PluginKind::channel)->description();
     EXPECT_EQ(d.name, name);

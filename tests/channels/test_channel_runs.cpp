@@ -315,3 +315,73 @@ TEST(ChannelRuns, MessageEventsAccountForEveryMessageAndPair) {
   EXPECT_GT(delivered, 0u);
   EXPECT_EQ(outcomes.size(), s.delivered + s.dropped);
 }
+
+// schedule: a partition between two teams holds over its window only, and a scheduled loss
+// of 1 stops every delivery from its start.
+TEST(ChannelRuns, ScheduledCutsAndLossesHoldOverTheirWindows) {
+  const std::string yaml = R"(
+WORLD:
+  TIME_STEP: 0.01
+  SEED: 3
+  BEHAVIORS:
+  - name: bot
+    states: [x, y, theta]
+    control_commands: [v, w]
+    DYNAMIC_MAP: {x: 'v*cos(theta)', y: 'v*sin(theta)', theta: 'w'}
+  AGENTS:
+  - {agent: a, COUNT: 3, BEHAVIOR: bot, CONTROLLER: beacon, INITIAL: {x: 'i', y: 0, theta: 0}, period: 0.05}
+  - {agent: b, COUNT: 3, BEHAVIOR: bot, CONTROLLER: beacon, INITIAL: {x: 'i', y: 1, theta: 0}, period: 0.05}
+  - {agent: c, BEHAVIOR: bot, CONTROLLER: beacon, INITIAL: {x: 0, y: 2, theta: 0}, period: 0.05}
+  COMMUNICATION:
+  - plugin: schedule
+    events:
+    - {from: 0.5, until: 1.0, cut: [['a_*'], ['b_*']]}
+    - {from: 1.5, loss: 1}
+)";
+  const WorldConfig world = parse_world(yaml, "schedule.yaml", {});
+  PluginLoader p = plugins();
+  Engine engine(world, p, 1);
+  engine.keep_message_events(true);
+  const auto team = [&](AgentId id) { return engine.database().agent(id).name[0]; };
+  std::size_t across_before = 0, across_during = 0, across_after = 0, to_c_during = 0, late = 0;
+  for (int k = 0; k < 200; ++k) {
+    engine.step();
+    for (const MessageEvent& e : engine.message_events()) {
+      if (e.kind != MessageEvent::Kind::delivered) continue;
+      const double sent = static_cast<double>(e.sent_step) * 0.01;
+      const bool across = team(e.sender) != 'c' && team(e.receiver) != 'c' && team(e.sender) != team(e.receiver);
+      if (across) (sent < 0.5 ? across_before : sent < 1.0 ? across_during : across_after) += 1;
+      if (team(e.receiver) == 'c' && sent >= 0.5 && sent < 1.0) ++to_c_during;
+      if (sent >= 1.5) ++late;
+    }
+  }
+  EXPECT_GT(across_before, 0u);
+  EXPECT_EQ(across_during, 0u) << "the partition holds from 0.5 s to 1.0 s";
+  EXPECT_GT(across_after, 0u) << "and is lifted after";
+  EXPECT_GT(to_c_during, 0u) << "agents in no group are not cut off";
+  EXPECT_EQ(late, 0u) << "a loss of 1 from 1.5 s on";
+  const MessageStats& s = engine.message_stats();
+  ASSERT_EQ(s.stages.size(), 1u);
+  EXPECT_GT(s.stages[0].reasons.at("scheduled loss"), 0u);
+  EXPECT_EQ(s.stages[0].reasons.count("filtered"), 0u) << "a cut broadcast is not a drop";
+}
+
+TEST(ChannelRuns, ScheduleEventErrorsNameTheirPlace) {
+  const auto error = [](const std::string& events) {
+    try {
+      PluginLoader p = plugins();
+      const WorldConfig world = parse_world(beacon_world("  - plugin: schedule\n    events:\n" + events), "s.yaml", {});
+      Engine engine(world, p, 1);
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_NE(error("    - {from: 1, loss: 2}\n").find("loss: expected a probability between 0 and 1"), std::string::npos);
+  EXPECT_NE(error("    - {from: 1, cut: [[a]]}\n").find("cut: expected a list of at least two groups"), std::string::npos);
+  EXPECT_NE(error("    - {from: 2, until: 1, loss: 0.1}\n").find("until must come after from"), std::string::npos);
+  EXPECT_NE(error("    - {from: 1, loss: 0.1, cut: [[a], [b]]}\n").find("exactly one of cut and loss"), std::string::npos);
+  const std::string unknown = error("    - {when: 1, loss: 0.1}\n");
+  EXPECT_NE(unknown.find("s.yaml:"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("unknown key 'when' (known: from, until, cut, loss)"), std::string::npos) << unknown;
+}
