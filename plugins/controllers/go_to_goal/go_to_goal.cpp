@@ -1,10 +1,9 @@
 // Drives a unicycle (states x, y, theta; commands v, w) to a goal point: speed proportional
 // to the distance, turn rate proportional to the heading error, both saturated.
 #include <ascari/control_law.hpp>
+#include <ascari/steering.hpp>
 
-#include <algorithm>
 #include <array>
-#include <cmath>
 
 namespace {
 
@@ -25,11 +24,11 @@ public:
   void init(ascari::AgentSetup& agent) override {
     const ascari::Parameters& p = agent.parameters();
     goal_ = p.get<std::array<double, 2>>("goal");
-    k_v_ = p.get("k_v", 0.5);
-    k_w_ = p.get("k_w", 2.0);
-    v_max_ = p.get("v_max", 1.0);
-    w_max_ = p.get("w_max", 2.0);
-    tolerance_ = p.get("tolerance", 0.05);
+    steering_.k_v = p.get("k_v", steering_.k_v);
+    steering_.k_w = p.get("k_w", steering_.k_w);
+    steering_.v_max = p.get("v_max", steering_.v_max);
+    steering_.w_max = p.get("w_max", steering_.w_max);
+    steering_.tolerance = p.get("tolerance", steering_.tolerance);
     x_ = agent.state("x");
     y_ = agent.state("y");
     theta_ = agent.state("theta");
@@ -38,26 +37,14 @@ public:
   }
 
   void control(ascari::ControlStep& step) override {
-    const double dx = goal_[0] - step.state(x_), dy = goal_[1] - step.state(y_);
-    // sqrt rather than hypot, and a rounding wrap rather than remainder: this runs for every
-    // agent at every control step, and those two libm calls were a third of its cost.
-    const double distance = std::sqrt(dx * dx + dy * dy);
-    if (distance < tolerance_) {
-      step.command(v_, 0.0);
-      step.command(w_, 0.0);
-      return;
-    }
-    const double raw = std::atan2(dy, dx) - step.state(theta_);
-    const double error = raw - 2.0 * M_PI * std::nearbyint(raw / (2.0 * M_PI));
-    // Turn on the spot first when the goal is behind.
-    const double alignment = std::max(0.0, std::cos(error));
-    step.command(v_, std::clamp(k_v_ * distance * alignment, -v_max_, v_max_));
-    step.command(w_, std::clamp(k_w_ * error, -w_max_, w_max_));
+    const ascari::UnicycleCommand c = steering_.toward(step.state(x_), step.state(y_), step.state(theta_), goal_[0], goal_[1]);
+    step.command(v_, c.v);
+    step.command(w_, c.w);
   }
 
 private:
   std::array<double, 2> goal_{};
-  double k_v_ = 0, k_w_ = 0, v_max_ = 0, w_max_ = 0, tolerance_ = 0;
+  ascari::Steering steering_;
   ascari::StateId x_{}, y_{}, theta_{};
   ascari::CommandId v_{}, w_{};
 };

@@ -1,0 +1,120 @@
+// rendezvous: unicycles meet without a leader. Every `period` seconds each agent broadcasts
+// its position on `topic`; at every control step it steers toward the centroid of its own
+// position and the latest positions of the neighbours it heard in the last `memory` seconds.
+// With a connected communication graph the group contracts to a point; an agent that hears
+// nobody stops where it is.
+//
+// Parameters:
+//   period      0.1           seconds between broadcasts, > 0
+//   memory      0.5           seconds a neighbour's position is used after it was sent, > 0
+//   topic       "rendezvous"  topic of the broadcasts
+//   k_v, k_w, v_max, w_max, tolerance   the steering (as go_to_goal: 0.5, 2, 1, 2, 0.05)
+//
+// States x, y, theta and commands v, w are required.
+#include <ascari/steering.hpp>
+#include <ascari/transceiver.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct Position {
+  double x = 0, y = 0;
+  template <class Archive>
+  void serialize(Archive& a) {
+    a(x, y);
+  }
+};
+
+class Rendezvous : public ascari::ControlLaw {
+public:
+  static ascari::PluginDescription describe() {
+    const ascari::Steering s;
+    using ascari::Value;
+    return {"rendezvous",
+            "1.0",
+            "Leaderless rendezvous of unicycles: broadcast the position, steer toward the centroid of the positions "
+            "heard from neighbours (and one's own).",
+            {{"period", "0.1", "seconds between broadcasts (> 0)"},
+             {"memory", "0.5", "seconds a neighbour's position counts after it was sent (> 0)"},
+             {"topic", "rendezvous", "topic of the broadcasts"},
+             {"k_v", Value::format_number(s.k_v), "speed gain (1/s)"},
+             {"k_w", Value::format_number(s.k_w), "turn gain (1/s)"},
+             {"v_max", Value::format_number(s.v_max), "speed limit (m/s)"},
+             {"w_max", Value::format_number(s.w_max), "turn-rate limit (rad/s)"},
+             {"tolerance", Value::format_number(s.tolerance), "distance (m) to the centroid at which to stop"}}};
+  }
+
+  void init(ascari::AgentSetup& agent) override {
+    const ascari::Parameters& p = agent.parameters();
+    period_ = p.number_in("period", 0.1, 1e-9, 1e12);
+    memory_ = p.number_in("memory", 0.5, 1e-9, 1e12);
+    steering_.k_v = p.get("k_v", steering_.k_v);
+    steering_.k_w = p.get("k_w", steering_.k_w);
+    steering_.v_max = p.get("v_max", steering_.v_max);
+    steering_.w_max = p.get("w_max", steering_.w_max);
+    steering_.tolerance = p.get("tolerance", steering_.tolerance);
+    x_ = agent.state("x");
+    y_ = agent.state("y");
+    theta_ = agent.state("theta");
+    v_ = agent.command("v");
+    w_ = agent.command("w");
+    channel_ = std::make_unique<ascari::Transceiver<Position>>(agent, p.get<std::string>("topic", "rendezvous"));
+    neighbours_.reserve(8);
+  }
+
+  void control(ascari::ControlStep& step) override {
+    const double t = step.time(), x = step.state(x_), y = step.state(y_);
+    for (const ascari::Message<Position>& m : channel_->receive()) {
+      const auto it = std::find_if(neighbours_.begin(), neighbours_.end(), [&](const Neighbour& n) { return n.id == m.sender_id; });
+      if (it == neighbours_.end()) {
+        neighbours_.push_back({m.sender_id, m.data, m.sent_at});
+      } else if (m.sent_at >= it->sent_at) {
+        *it = {m.sender_id, m.data, m.sent_at};
+      }
+    }
+    std::erase_if(neighbours_, [&](const Neighbour& n) { return t - n.sent_at > memory_; });
+    double cx = x, cy = y;
+    for (const Neighbour& n : neighbours_) {
+      cx += n.at.x;
+      cy += n.at.y;
+    }
+    const double count = 1.0 + static_cast<double>(neighbours_.size());
+    const ascari::UnicycleCommand c = steering_.toward(x, y, step.state(theta_), cx / count, cy / count);
+    step.command(v_, c.v);
+    step.command(w_, c.w);
+    const double tolerance = 1e-6 * period_;
+    if (t + tolerance >= next_send_) {
+      channel_->send(Position{x, y});
+      next_send_ = (std::floor((t + tolerance) / period_) + 1) * period_;
+    }
+  }
+
+  void reset() override {
+    neighbours_.clear();
+    next_send_ = 0;
+  }
+  void destroy() override {}
+
+private:
+  struct Neighbour {
+    std::uint32_t id;
+    Position at;
+    double sent_at;
+  };
+  double period_ = 0.1, memory_ = 0.5, next_send_ = 0;
+  ascari::Steering steering_;
+  ascari::StateId x_{}, y_{}, theta_{};
+  ascari::CommandId v_{}, w_{};
+  std::unique_ptr<ascari::Transceiver<Position>> channel_;
+  std::vector<Neighbour> neighbours_;
+};
+
+}  // namespace
+
+ASCARI_PLUGIN(Rendezvous)
