@@ -1,5 +1,5 @@
 # Bundled plugins, written only against the public plugin API, as a user would write them.
-foreach(plugin controllers/go_to_goal controllers/beacon controllers/consensus controllers/rendezvous dynamics/unicycle
+foreach(plugin controllers/go_to_goal controllers/beacon controllers/consensus controllers/rendezvous controllers/collision_avoidance dynamics/unicycle
                channels/ideal channels/range channels/drop channels/delay channels/bandwidth
                channels/burst_loss channels/radio channels/schedule)
   add_subdirectory(${plugin})

@@ -16,16 +16,14 @@
 //
 // When the behaviour has a control command named consensus_value, the current value is
 // written there at every control step (records and tests read it). Other commands stay 0.
+#include <ascari/neighbours.hpp>
 #include <ascari/transceiver.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
-#include <utility>
-#include <vector>
 
 namespace {
 
@@ -56,19 +54,11 @@ public:
   }
 
   void control(ascari::ControlStep& step) override {
-    for (const ascari::Message<double>& m : channel_->receive()) {
-      // The latest value of each neighbour counts once per update.
-      const auto it = std::find_if(heard_.begin(), heard_.end(), [&](const auto& h) { return h.first == m.sender_id; });
-      if (it == heard_.end()) {
-        heard_.emplace_back(m.sender_id, m.data);
-      } else {
-        it->second = m.data;
-      }
-    }
+    heard_.hear(channel_->receive());  // the latest value of each neighbour counts once per update
     const double tolerance = 1e-6 * period_;
     if (step.time() + tolerance >= next_update_) {
       double pull = 0;
-      for (const auto& [sender, value] : heard_) pull += value - x_;
+      for (const auto& n : heard_) pull += n.data - x_;
       x_ += epsilon_ * pull;
       heard_.clear();
       channel_->send(x_);
@@ -89,7 +79,7 @@ private:
   double x_ = 0, next_update_ = 0;
   std::optional<ascari::CommandId> value_out_;
   std::unique_ptr<ascari::Transceiver<double>> channel_;
-  std::vector<std::pair<std::uint32_t, double>> heard_;  // (sender id, its latest value) since the last update
+  ascari::Neighbours<double> heard_;  // since the last update
 };
 
 }  // namespace

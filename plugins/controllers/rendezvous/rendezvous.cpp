@@ -11,15 +11,13 @@
 //   k_v, k_w, v_max, w_max, tolerance   the steering (as go_to_goal: 0.5, 2, 1, 2, 0.05)
 //
 // States x, y, theta and commands v, w are required.
+#include <ascari/neighbours.hpp>
 #include <ascari/steering.hpp>
 #include <ascari/transceiver.hpp>
 
-#include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <memory>
 #include <string>
-#include <vector>
 
 namespace {
 
@@ -70,19 +68,12 @@ public:
 
   void control(ascari::ControlStep& step) override {
     const double t = step.time(), x = step.state(x_), y = step.state(y_);
-    for (const ascari::Message<Position>& m : channel_->receive()) {
-      const auto it = std::find_if(neighbours_.begin(), neighbours_.end(), [&](const Neighbour& n) { return n.id == m.sender_id; });
-      if (it == neighbours_.end()) {
-        neighbours_.push_back({m.sender_id, m.data, m.sent_at});
-      } else if (m.sent_at >= it->sent_at) {
-        *it = {m.sender_id, m.data, m.sent_at};
-      }
-    }
-    std::erase_if(neighbours_, [&](const Neighbour& n) { return t - n.sent_at > memory_; });
+    neighbours_.hear(channel_->receive());
+    neighbours_.forget_older_than(t, memory_);
     double cx = x, cy = y;
-    for (const Neighbour& n : neighbours_) {
-      cx += n.at.x;
-      cy += n.at.y;
+    for (const auto& n : neighbours_) {
+      cx += n.data.x;
+      cy += n.data.y;
     }
     const double count = 1.0 + static_cast<double>(neighbours_.size());
     const ascari::UnicycleCommand c = steering_.toward(x, y, step.state(theta_), cx / count, cy / count);
@@ -102,17 +93,12 @@ public:
   void destroy() override {}
 
 private:
-  struct Neighbour {
-    std::uint32_t id;
-    Position at;
-    double sent_at;
-  };
   double period_ = 0.1, memory_ = 0.5, next_send_ = 0;
   ascari::Steering steering_;
   ascari::StateId x_{}, y_{}, theta_{};
   ascari::CommandId v_{}, w_{};
   std::unique_ptr<ascari::Transceiver<Position>> channel_;
-  std::vector<Neighbour> neighbours_;
+  ascari::Neighbours<Position> neighbours_;
 };
 
 }  // namespace

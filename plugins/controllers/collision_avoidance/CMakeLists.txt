@@ -1,0 +1,2 @@
+ascari_add_control_law(collision_avoidance collision_avoidance.cpp)
+install(TARGETS collision_avoidance LIBRARY DESTINATION ${ASCARI_PLUGIN_SUBDIR})
