@@ -1,0 +1,119 @@
+// ascari-sweep end to end: a real sweep of ascari-server runs over a drop probability and
+// seeds, in parallel; its CSV, its resume, a failing run recorded as such, and the plot.
+#include "process.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace ascari::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string sweep_bin = std::string(ASCARI_BIN_DIR) + "/ascari-sweep";
+
+std::string beacons_config() {
+  const std::string path = temp_path("sweep.yaml");
+  std::ofstream(path) << R"(
+WORLD:
+  TIME_STEP: 0.01
+  DURATION: 1
+  BEHAVIORS:
+  - name: bot
+    states: [x, y, theta]
+    control_commands: [v, w]
+    DYNAMIC_MAP: {x: 'v*cos(theta)', y: 'v*sin(theta)', theta: 'w'}
+  AGENTS:
+  - {agent: b, COUNT: 10, BEHAVIOR: bot, CONTROLLER: beacon, INITIAL: {x: 'i', y: 0, theta: 0}}
+  COMMUNICATION:
+  - plugin: ideal
+  - plugin: drop
+    probability: 0.1
+)";
+  return path;
+}
+
+std::vector<std::vector<std::string>> read_csv(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream lines(read_file(path));
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::vector<std::string>& row = rows.emplace_back();
+    std::string cell;
+    bool quoted = false;
+    for (char c : line) {
+      if (c == '"') {
+        quoted = !quoted;
+      } else if (c == ',' && !quoted) {
+        row.push_back(cell);
+        cell.clear();
+      } else {
+        cell += c;
+      }
+    }
+    row.push_back(cell);
+  }
+  return rows;
+}
+
+std::size_t column(const std::vector<std::string>& header, const std::string& name) {
+  const auto it = std::find(header.begin(), header.end(), name);
+  EXPECT_NE(it, header.end()) << name;
+  return static_cast<std::size_t>(it - header.begin());
+}
+
+}  // namespace
+
+TEST(Sweep, CrossProductOfValuesAndSeedsInOneCsvWithAPlot) {
+  const std::string config = beacons_config(), out = temp_path("sweep-out");
+  const ProcessResult r = run({sweep_bin, config, "--set", "COMMUNICATION.1.probability=0,0.5,2", "--seeds", "2", "--jobs", "2", "--out", out,
+                               "--plot", "messages_dropped:COMMUNICATION.1.probability"},
+                              std::chrono::seconds(60));
+  EXPECT_EQ(r.exit_code, 1) << "one value makes failing runs: " << r.err;
+  EXPECT_NE(r.err.find("6 runs (6 run now, 0 done before, 2 failed)"), std::string::npos) << r.err;
+  const auto rows = read_csv(out + "/results.csv");
+  ASSERT_EQ(rows.size(), 7u);
+  const auto& h = rows[0];
+  const std::size_t p = column(h, "COMMUNICATION.1.probability"), seed = column(h, "seed"), status = column(h, "status"),
+                    error = column(h, "error"), dropped = column(h, "messages_dropped"), sent = column(h, "messages_sent");
+  for (std::size_t k = 1; k <= 6; ++k) {
+    EXPECT_EQ(rows[k][seed], std::to_string(1 + (k - 1) % 2));
+    if (rows[k][p] == "2") {
+      EXPECT_EQ(rows[k][status], "failed");
+      EXPECT_NE(rows[k][error].find("probability must be between 0 and 1, got 2"), std::string::npos) << rows[k][error];
+      continue;
+    }
+    EXPECT_EQ(rows[k][status], "ok") << rows[k][error];
+    EXPECT_GT(std::stod(rows[k][sent]), 0);
+    if (rows[k][p] == "0") {
+      EXPECT_EQ(rows[k][dropped], "0");
+    } else {
+      EXPECT_GT(std::stod(rows[k][dropped]), 0.3 * std::stod(rows[k][sent]) * 9) << "half of 9 receivers per broadcast";
+    }
+  }
+  EXPECT_NE(rows[3][dropped], rows[4][dropped]) << "two seeds, two realisations";
+  const std::string png = read_file(out + "/plot-messages_dropped-vs-COMMUNICATION.1.probability.png");
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_NE(read_file(out + "/plot-messages_dropped-vs-COMMUNICATION.1.probability.svg").find("<svg"), std::string::npos);
+
+  // Again in the same folder: the runs done are not run again; the failed ones are.
+  const ProcessResult again = run({sweep_bin, config, "--set", "COMMUNICATION.1.probability=0,0.5,2", "--seeds", "2", "--out", out},
+                                  std::chrono::seconds(60));
+  EXPECT_NE(again.err.find("6 runs (2 run now, 4 done before, 2 failed)"), std::string::npos) << again.err;
+  EXPECT_EQ(read_csv(out + "/results.csv"), rows);
+}
+
+TEST(Sweep, AKeyThatIsNotInTheConfigStopsItBeforeAnyRun) {
+  const ProcessResult r = run({sweep_bin, beacons_config(), "--set", "COMMUNICATION.3.probability=0", "--out", temp_path("bad")});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--set COMMUNICATION.3.probability: WORLD.COMMUNICATION is a list of 2 items, '3' is not one of its indices"),
+            std::string::npos)
+      << r.err;
+  const ProcessResult k = run({sweep_bin, beacons_config(), "--set", "BEHAVIOURS.0.name=x", "--out", temp_path("bad2")});
+  EXPECT_NE(k.err.find("WORLD has no key 'BEHAVIOURS' (it has: TIME_STEP, DURATION, BEHAVIORS, AGENTS, COMMUNICATION)"), std::string::npos)
+      << k.err;
+}
