@@ -31,6 +31,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(cereal 1.3 REQUIRED)
+find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Network)  # the viewer and the GUI
 
 include(cmake/AscariPlugin.cmake)
 
@@ -42,6 +43,8 @@ add_subdirectory(comm)
 add_subdirectory(agent)
 add_subdirectory(server)
 add_subdirectory(plugins)
+add_subdirectory(viewer)
+add_subdirectory(gui)
 add_subdirectory(firmware)
 
 if(ASCARI_BUILD_TESTS)

@@ -24,3 +24,7 @@ add_executable(bench_beacons bench_beacons.cpp)
 target_link_libraries(bench_beacons PRIVATE ascari_server fmt::fmt)
 target_compile_definitions(bench_beacons PRIVATE ASCARI_PLUGIN_DIR="${ASCARI_PLUGIN_OUTPUT_DIRECTORY}")
 add_dependencies(bench_beacons beacon range drop delay)
+
+# The viewer: what painting one frame costs, by layer.
+add_executable(bench_render bench_render.cpp)
+target_link_libraries(bench_render PRIVATE ascari_viewer fmt::fmt)

@@ -6,7 +6,7 @@ add_subdirectory(plugins)
 
 set(ASCARI_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
-add_library(ascari_test_support STATIC support/process.cpp)
+add_library(ascari_test_support STATIC support/process.cpp support/record.cpp)
 target_include_directories(ascari_test_support PUBLIC support)
 
 function(ascari_add_test name)
@@ -28,12 +28,17 @@ ascari_add_test(test_core
   core/test_plugin_loader.cpp)
 ascari_add_test(test_config config/test_world_loader.cpp config/test_bad_configs.cpp)
 ascari_add_test(test_engine server/test_engine.cpp server/test_cli.cpp)
+add_dependencies(test_engine ascari-trace beacon range drop)
 ascari_add_test(test_wire comm/test_wire.cpp)
 ascari_add_test(test_channels channels/test_channel_models.cpp channels/test_channel_runs.cpp channels/allocation_counter.cpp)
-add_dependencies(test_channels ideal range drop delay bandwidth burst_loss beacon)
+add_dependencies(test_channels ideal range drop delay bandwidth burst_loss radio schedule line_of_sight beacon)
 ascari_add_test(test_transceiver comm/test_transceiver.cpp)
 ascari_add_test(test_messaging comm/test_messaging.cpp)
 add_dependencies(test_messaging ascari-agent)
+ascari_add_test(test_applications applications/test_consensus_rendezvous.cpp applications/test_collision_avoidance.cpp)
+add_dependencies(test_applications consensus rendezvous collision_avoidance range drop)
+ascari_add_test(test_sweep experiments/test_sweep.cpp)
+add_dependencies(test_sweep ascari-sweep beacon ideal drop)
 ascari_add_test(test_direct_links comm/test_direct_links.cpp)
 add_dependencies(test_direct_links ascari-agent beacon)
 

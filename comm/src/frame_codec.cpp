@@ -82,6 +82,20 @@ FrameHeader decode_header(std::span<const std::uint8_t, header_size> in, std::ui
   return h;
 }
 
+FrameHeader decode_datagram(std::span<const std::uint8_t> datagram) {
+  if (datagram.size() < header_size)
+    throw ProtocolError("a datagram of " + std::to_string(datagram.size()) + " bytes, shorter than the " + std::to_string(header_size) +
+                        "-byte frame header");
+  if (datagram.size() > max_datagram_size)
+    throw ProtocolError("a datagram of " + std::to_string(datagram.size()) + " bytes, over the limit of " + std::to_string(max_datagram_size));
+  const FrameHeader h = decode_header(datagram.first<header_size>(), static_cast<std::uint32_t>(max_datagram_size - header_size));
+  const std::size_t carried = datagram.size() - header_size;
+  if (h.payload_size != carried)
+    throw ProtocolError(std::string(h.payload_size > carried ? "truncated: " : "bytes after the frame: ") + "the header announces " +
+                        std::to_string(h.payload_size) + " payload bytes, the datagram carries " + std::to_string(carried));
+  return h;
+}
+
 void FrameEncoder::begin() { buffer_.resize(header_size); }
 
 std::span<const std::uint8_t> FrameEncoder::finish(FrameType type, std::uint32_t sender, std::uint64_t step) {

@@ -23,6 +23,11 @@ private:
   std::vector<std::uint8_t> buffer_;
 };
 
+// Checks a UDP datagram that must hold exactly one frame (real agents): long enough for a
+// header, a header decode_header accepts, and a payload that is all the rest, no more, no
+// less. Returns the header; throws ProtocolError naming the fault.
+FrameHeader decode_datagram(std::span<const std::uint8_t> datagram);
+
 // Decodes one payload; throws ProtocolError when the bytes are not a valid T or have bytes left.
 template <class Payload>
 void decode_payload(std::span<const std::uint8_t> bytes, Payload& out);

@@ -1,5 +1,7 @@
 #include "mail_frames.hpp"
 
+#include <stdexcept>
+
 namespace ascari {
 
 void to_frame(const IncomingMessage& message, const TopicDirectory& topics, wire::Delivery& out) {
@@ -39,6 +41,33 @@ void from_frame(wire::Outgoing& message, TopicDirectory& topics, OutgoingMessage
   out.broadcast = message.broadcast;
   out.to.swap(message.to);
   out.bytes.swap(message.bytes);
+}
+
+void from_frame(wire::DirectMessage& message, TopicDirectory& topics, const AgentDirectory& agents, OutgoingMessage& out) {
+  out.to.clear();
+  for (const std::string& name : message.to) {
+    const std::uint32_t* id = agents.find(name);
+    if (!id) throw std::invalid_argument("no agent '" + name + "' to send to");
+    out.to.push_back(*id);
+  }
+  topics.add_type({message.type_hash, message.type_name});
+  out.topic = topics.intern(message.topic);
+  out.type_hash = message.type_hash;
+  out.broadcast = message.broadcast;
+  out.bytes.swap(message.bytes);
+}
+
+void to_frame(const IncomingMessage& message, std::uint32_t receiver, const TopicDirectory& topics, const AgentDirectory& agents,
+              wire::DirectMessage& out) {
+  out.sender = message.sender_name;
+  out.topic = topics.name(message.topic);
+  out.type_hash = message.type_hash;
+  out.type_name = topics.type_name(message.type_hash);
+  out.broadcast = false;
+  out.to.resize(1);
+  out.to[0] = agents.name(receiver);
+  out.sent_at = message.sent_at;
+  out.bytes.assign(message.bytes.begin(), message.bytes.end());
 }
 
 }  // namespace ascari

@@ -21,6 +21,8 @@ inline constexpr std::uint32_t magic = 0x31435341;  // "ASC1" on the wire
 inline constexpr std::uint16_t protocol_version = 1;
 inline constexpr std::size_t header_size = 24;
 inline constexpr std::uint32_t default_max_payload = 16u << 20;
+// Real agents send one frame per UDP datagram: the largest UDP payload over IPv4.
+inline constexpr std::size_t max_datagram_size = 65507;
 
 enum class FrameType : std::uint16_t {
   hello = 1,          // peer -> server: who I am

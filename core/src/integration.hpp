@@ -1,6 +1,6 @@
 // How agents' states advance in time: each behaviour's x' = f(t, x, u) (expressions or a
-// dynamics plugin), the fixed-step integrators, and the per-agent dynamics module that a
-// later external state source (real robots) replaces.
+// dynamics plugin), the fixed-step integrators, and the per-agent dynamics module: integrated
+// here, or (real robots) taken from outside.
 #pragma once
 
 #include "plugin_loader.hpp"
@@ -54,8 +54,8 @@ private:
 void integrate_step(Integrator method, DerivativeFunction& f, double t, double dt, std::span<double> x,
                     std::span<const double> u, Workspace& workspace);
 
-// How one agent's state moves from t to t + dt: integrated here, or (for real robots, in a
-// later module) received from outside.
+// How one agent's state moves from t to t + dt: integrated here, or (for real robots)
+// received from outside.
 class DynamicsModule {
 public:
   virtual ~DynamicsModule() = default;
@@ -72,6 +72,13 @@ public:
 private:
   std::size_t behavior_;
   Integrator method_;
+};
+
+// The paper's external robot state receiver: the state is what the robot last reported
+// (written into the database between steps), so a step leaves it as it is.
+class ExternalState final : public DynamicsModule {
+public:
+  void advance(double, double, std::span<double>, std::span<const double>, Workspace&) override {}
 };
 
 }  // namespace ascari

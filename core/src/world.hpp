@@ -8,6 +8,7 @@
 
 #include <ascari/value.hpp>
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
@@ -52,6 +53,14 @@ struct AgentConfig {
   SourceLocation where;
 };
 
+// A static obstacle (OBSTACLES): a closed polygon, or an open chain of wall segments, in
+// world coordinates.
+struct Obstacle {
+  std::vector<std::array<double, 2>> points;
+  bool closed = false;  // polygon: the last point joins the first
+  SourceLocation where;
+};
+
 // One stage of the COMMUNICATION chain: a channel plugin and its parameters.
 struct ChannelStageConfig {
   std::string plugin;
@@ -76,6 +85,7 @@ struct WorldConfig {
   std::vector<BehaviorConfig> behaviors;
   std::vector<AgentConfig> agents;
   std::vector<ChannelStageConfig> communication;  // empty: ideal delivery
+  std::vector<Obstacle> obstacles;
   std::vector<std::string> warnings;  // "file:line:column: warning: ..."
 
   double control_period() const { return static_cast<double>(control_every) * time_step; }
@@ -89,7 +99,8 @@ struct LoadOverrides {
 };
 
 // Which agents run in agent processes: the config's PROCESS, or an override "all", "none" or
-// "NAME,NAME,..." (--process-agents); throws std::invalid_argument for a name the world lacks.
+// "NAME,NAME,..." (--process-agents); never a real agent. Throws std::invalid_argument for a
+// name the world lacks or a real agent named.
 std::vector<bool> process_agents(const WorldConfig& world, const std::string& override_list);
 
 // Both throw ConfigError naming file:line:column.

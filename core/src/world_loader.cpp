@@ -23,7 +23,7 @@ namespace {
 
 const std::vector<std::string> world_keys = {"BEHAVIORS", "DYNAMIC_MAP",   "AGENTS",        "TIME_STEP", "INTEGRATOR",
                                              "SEED",      "DURATION",      "CONTROL_PERIOD", "RECORD_PERIOD",
-                                             "PROCESS",   "ON_AGENT_FAILURE", "COMMUNICATION", "STATE_TIMEOUT"};
+                                             "PROCESS",   "ON_AGENT_FAILURE", "COMMUNICATION", "STATE_TIMEOUT", "OBSTACLES"};
 const std::vector<std::string> behavior_keys = {"name", "states", "control_commands", "DYNAMIC_MAP", "dynamics"};
 const std::vector<std::string> agent_keys = {"agent",     "BEHAVIOR",   "INITIAL", "COMMUNICATION_AREA", "SIMULATED",
                                              "CONTROLLER", "COUNT",     "PROCESS", "ADDRESS",            "ROBOT"};
@@ -69,6 +69,7 @@ public:
     read_behaviors(fields);
     read_agents(fields);
     read_communication(fields);
+    read_obstacles(fields);
     return std::move(world_);
   }
 
@@ -627,6 +628,35 @@ private:
                       ": 'expression')");
   }
 
+  // OBSTACLES: a list of {polygon: [[x, y], ...]} (three points or more) and {wall: [[x, y], ...]}
+  // (two or more: a chain of segments), numbers or expressions of the world variables.
+  void read_obstacles(const std::vector<Field>& fields) {
+    const Field* f = find(fields, "OBSTACLES");
+    if (!f) return;
+    if (!f->value.IsSequence())
+      fail(f->value, "OBSTACLES: expected a list of {polygon: [[x, y], ...]} and {wall: [[x, y], ...]}, got " + kind_of(f->value));
+    for (const YAML::Node& item : f->value) {
+      const std::vector<Field> of = item.IsMap() ? fields_of(item) : std::vector<Field>{};
+      if (of.size() != 1 || (of[0].key != "polygon" && of[0].key != "wall"))
+        fail(item, "OBSTACLES: expected {polygon: [[x, y], ...]} or {wall: [[x, y], ...]}, got " + kind_of(item));
+      Obstacle o;
+      o.closed = of[0].key == "polygon";
+      o.where = at(item.Mark());
+      const YAML::Node& list = of[0].value;
+      if (!list.IsSequence()) fail(list, "OBSTACLES " + of[0].key + ": expected a list of points [x, y], got " + kind_of(list));
+      for (const YAML::Node& point : list) {
+        if (!point.IsSequence() || point.size() != 2) fail(point, "OBSTACLES " + of[0].key + ": expected a point [x, y], got " + kind_of(point));
+        const std::array<double, 2> xy{number(point[0], "OBSTACLES x"), number(point[1], "OBSTACLES y")};
+        if (!std::isfinite(xy[0]) || !std::isfinite(xy[1])) fail(point, "OBSTACLES " + of[0].key + ": a point must be finite");
+        o.points.push_back(xy);
+      }
+      const std::size_t least = o.closed ? 3 : 2;
+      if (o.points.size() < least)
+        fail(list, "OBSTACLES " + of[0].key + ": expected at least " + std::to_string(least) + " points, got " + std::to_string(o.points.size()));
+      world_.obstacles.push_back(std::move(o));
+    }
+  }
+
   // ---- agents -----------------------------------------------------------------------------
   // COMMUNICATION: a list of stages, each `plugin: NAME` and that plugin's parameters.
   void read_communication(const std::vector<Field>& fields) {
@@ -835,14 +865,17 @@ std::uint64_t WorldConfig::steps_for(double seconds) const {
   return static_cast<std::uint64_t>(std::llround(seconds / time_step));
 }
 
+// A real agent (SIMULATED: 0) is never one of them: its process runs in real time and reports
+// its state, it is not stepped in lockstep.
 std::vector<bool> process_agents(const WorldConfig& world, const std::string& override_list) {
   std::vector<bool> remote;
-  for (const AgentConfig& a : world.agents) remote.push_back(a.process && override_list.empty());
-  if (override_list.empty() || override_list == "none") return remote;
-  if (override_list == "all") return std::vector<bool>(world.agents.size(), true);
+  for (const AgentConfig& a : world.agents) remote.push_back(a.simulated && (override_list == "all" || (a.process && override_list.empty())));
+  if (override_list.empty() || override_list == "none" || override_list == "all") return remote;
   for (const std::string& name : split_list(override_list, ',')) {
     const auto a = std::find_if(world.agents.begin(), world.agents.end(), [&](const AgentConfig& c) { return c.name == name; });
     if (a == world.agents.end()) throw std::invalid_argument("no agent '" + name + "' in " + world.file);
+    if (!a->simulated)
+      throw std::invalid_argument("agent '" + name + "' is a real agent (SIMULATED: 0): its own process reports its state, it does not run in lockstep");
     remote[static_cast<std::size_t>(a - world.agents.begin())] = true;
   }
   return remote;

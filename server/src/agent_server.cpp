@@ -204,6 +204,8 @@ void AgentServer::on_hello(Session& session, const wire::Hello& hello) {
   for (const std::string& name : hello.agents) {
     const std::optional<std::size_t> i = database_->find(name);
     if (!i) return refuse(session, hello.agents, "unknown agent '" + name + "'");
+    if (!database_->agent(*i).simulated)
+      return refuse(session, hello.agents, "agent '" + name + "' is a real agent (SIMULATED: 0): it sends state reports to the UDP port, not in lockstep");
     if (!remote_[*i]) return refuse(session, hello.agents, "agent '" + name + "' runs as a thread of the server (PROCESS: thread)");
     if (owner_[*i] || std::find(indices.begin(), indices.end(), *i) != indices.end())
       return refuse(session, hello.agents, "agent '" + name + "' is already connected");

@@ -38,8 +38,6 @@ public:
   using std::runtime_error::runtime_error;
 };
 
-using LogSink = std::function<void(const std::string&)>;
-
 class AgentServer final : public RemoteAgents {
 public:
   // remote[i]: agent i's control law runs in an agent process. Binds and listens at once;

@@ -1,5 +1,7 @@
 #include "engine.hpp"
 
+#include "real_agents.hpp"
+
 #include <algorithm>
 #include <thread>
 
@@ -27,8 +29,13 @@ Engine::Engine(const WorldConfig& world, PluginLoader& plugins, unsigned threads
   for (const BehaviorConfig& b : world.behaviors) models_.push_back(std::make_shared<const BehaviorModel>(b, world, plugins));
   for (std::size_t i = 0; i < world.agents.size(); ++i) {
     const AgentConfig& a = world.agents[i];
-    dynamics_.push_back(std::make_unique<IntegratedDynamics>(a.behavior, world.integrator));
-    const bool local_law = !a.controller.empty() && !remote[i];
+    // A real agent's state comes from outside, and its law runs in its own process.
+    if (a.simulated) {
+      dynamics_.push_back(std::make_unique<IntegratedDynamics>(a.behavior, world.integrator));
+    } else {
+      dynamics_.push_back(std::make_unique<ExternalState>());
+    }
+    const bool local_law = !a.controller.empty() && !remote[i] && a.simulated;
     ports_.push_back(local_law ? std::make_unique<MailboxPort>(directory_, topics_, static_cast<std::uint32_t>(i), mailboxes_[i]) : nullptr);
     control_laws_.push_back(local_law ? std::make_unique<ControlLawHost>(world, a, plugins, *ports_[i]) : nullptr);
     // Initialised here, not after the loop: what an agent allocates then lies next to its
@@ -83,6 +90,8 @@ void Engine::step() {
   const bool control_due = k % world_->control_every == 0;
   router_.clear_events();
   if (control_due) router_.deliver(mailboxes_, k, t);
+  // Real agents' reports and messages in, and what was just delivered to them out.
+  if (real_) real_->exchange(database_, mailboxes_, topics_, control_due);
   if (!remote_ || !remote_->active()) {
     if (remote_ && (k & 255) == 0) remote_->poll();
     // Agents are independent within a step: control and integrate each in one pass.

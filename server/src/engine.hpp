@@ -2,7 +2,8 @@
 // every agent its state, runs the due control laws, takes their commands, integrates, then
 // runs the communication phases. Control laws run on a worker pool, a chunk of agents per
 // thread; agents are independent within a step, so the result is the same for any thread
-// count.
+// count. Real agents (SIMULATED: 0) are neither controlled nor integrated here: their state
+// is what they report (see RealAgents).
 #pragma once
 
 #include "control_law_host.hpp"
@@ -18,6 +19,8 @@
 
 namespace ascari {
 
+class RealAgents;
+
 class Engine {
 public:
   // threads == 0: as many as the machine has cores, fewer for small worlds. remote[i]: agent
@@ -30,6 +33,10 @@ public:
 
   // Where the commands of remote agents come from; must outlive the engine's steps.
   void attach(RemoteAgents* remote) { remote_ = remote; }
+  // Where the states and messages of real agents come from and their messages go; must
+  // outlive the engine's steps. Without it they stay at their INITIAL state.
+  void attach(RealAgents* real) { real_ = real; }
+  const RealAgents* real_agents() const { return real_; }
   StateDatabase& database() { return database_; }
 
   // One TIME_STEP. Throws ControlLawError; the database then still holds the previous step's
@@ -42,13 +49,17 @@ public:
 
   const StateDatabase& database() const { return database_; }
   const MessageStats& message_stats() const { return router_.stats(); }
-  // Off by default (they cost a little per message); see MessageEvent.
+  // Off by default (they cost a little per message); see MessageEvent. Each call with true
+  // keeps them until a call with false: a trace and the observers ask separately.
   void keep_message_events(bool keep) { router_.keep_events(keep); }
   const std::vector<MessageEvent>& message_events() const { return router_.events(); }
   const AgentDirectory& directory() const { return directory_; }
   TopicDirectory& topics() { return topics_; }
   const WorldConfig& world() const { return *world_; }
   unsigned threads() const { return pool_.size(); }
+  // Agent i's control law in this process, or null (no CONTROLLER, or it runs in an agent
+  // process); between steps, for what it publishes (its drawings).
+  const ControlLawHost* control_law(std::size_t i) const { return control_laws_[i].get(); }
 
 private:
   void control(std::size_t begin, std::size_t end, double t, std::uint64_t k);
@@ -69,6 +80,7 @@ private:
   std::vector<Workspace> workspaces_;                          // one per thread
   WorkerPool pool_;
   RemoteAgents* remote_ = nullptr;
+  RealAgents* real_ = nullptr;
   bool finished_ = false;
 };
 

@@ -16,6 +16,14 @@ MessageRouter::MessageRouter(const WorldConfig& world, const StateDatabase& data
                              const TopicDirectory& topics, ChannelChain chain)
     : world_(&world), agents_(&agents), topics_(&topics), chain_(std::move(chain)), views_(database.size()), tables_(chain_.size()) {
   stats_.agents.resize(database.size());
+  for (const Obstacle& o : world.obstacles) {
+    const std::size_t n = o.points.size();
+    for (std::size_t k = 0; k + 1 < n + (o.closed ? 1 : 0); ++k) {
+      const auto& a = o.points[k];
+      const auto& b = o.points[(k + 1) % n];
+      walls_.push_back({a[0], a[1], b[0], b[1]});
+    }
+  }
   for (std::size_t k = 0; k < chain_.size(); ++k) stats_.stages.push_back({chain_.name(k), 0, {}});
   for (std::size_t i = 0; i < database.size(); ++i) {
     AgentView& v = views_[i];
@@ -24,6 +32,10 @@ MessageRouter::MessageRouter(const WorldConfig& world, const StateDatabase& data
     v.radius = database.agent(i).area.radius;
     v.parameters = &database.agent(i).parameters;
     xy_.emplace_back(state_index(*v.state_names, "x"), state_index(*v.state_names, "y"));
+    if (!database.agent(i).simulated) {
+      if (real_.empty()) real_.assign(database.size(), 0);
+      real_[i] = 1;
+    }
   }
 }
 
@@ -35,7 +47,7 @@ void MessageRouter::update_filters(const StateDatabase& database) {
     v.x = x < v.state.size() ? v.state[x] : std::nan("");
     v.y = y < v.state.size() ? v.state[y] : std::nan("");
   }
-  const AgentStates states{database.time(), database.step(), views_, senders_};
+  const AgentStates states{database.time(), database.step(), views_, senders_, walls_};
   for (std::size_t k = 0; k < chain_.size(); ++k) {
     if (k == 0) {
       tables_[0].reset(views_.size());
@@ -105,8 +117,8 @@ void MessageRouter::drop(const MessageInfo& message, AgentId receiver, std::size
   if (known == reasons.end()) known = reasons.emplace(std::string(reason), 0).first;
   ++known->second;
   if (keep_events_)
-    events_.push_back({MessageEvent::Kind::dropped, message.id, message.sender, receiver, message.topic, message.bytes.size(),
-                       message.sent_step, static_cast<int>(stage), known->first});
+    events_.push_back({MessageEvent::Kind::dropped, message.id, message.sender, receiver, message.topic, message.type_name,
+                       message.bytes.size(), message.sent_step, message.sent_step, static_cast<int>(stage), known->first});
 }
 
 void MessageRouter::route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step,
@@ -137,13 +149,15 @@ void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_
   const MessageInfo info{next_id_++,  sender, out.broadcast, topic_name(out.topic), type_name(out.type_hash), stored->bytes,
                          sent_at, sent_step};
   if (keep_events_)
-    events_.push_back({MessageEvent::Kind::sent, info.id, sender, sender, info.topic, info.bytes.size(), sent_step, -1, {}});
+    events_.push_back({MessageEvent::Kind::sent, info.id, sender, sender, info.topic, info.type_name, info.bytes.size(), sent_step, sent_step, -1,
+                       {}});
 
   // Who is asked: a broadcast reaches whom the whole filter lets hear the sender (the others
   // are not drops); a directed message to an agent the filter excludes is a drop by the stage
   // that excluded it.
   candidates_.clear();
   const std::size_t n = views_.size();
+  const bool from_real = !real_.empty() && real_[sender];
   if (out.broadcast) {
     if (chain_.size() == 0 || tables_.back().hears_everyone(sender)) {
       for (AgentId r = 0; r < n; ++r)
@@ -152,8 +166,10 @@ void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_
       for (AgentId r : tables_.back().receivers(sender))
         if (r != sender) candidates_.push_back({r, 0.0, true});
     }
+    if (from_real) std::erase_if(candidates_, [&](const Candidate& c) { return real_[c.receiver] != 0; });
   } else {
     for (AgentId r : out.to) {
+      if (from_real && real_[r]) continue;
       std::size_t excluded_by = chain_.size();
       for (std::size_t k = 0; k < chain_.size() && excluded_by == chain_.size(); ++k)
         if (!tables_[k].allows(sender, r)) excluded_by = k;
@@ -218,7 +234,8 @@ void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step,
     stats_.agents[p.receiver].bytes_received += m.bytes.size();
     stats_.delay_steps[step - m.sent_step] += 1;
     if (keep_events_)
-      events_.push_back({MessageEvent::Kind::delivered, p.id, m.sender, p.receiver, topic_name(m.topic), m.bytes.size(), m.sent_step, -1, {}});
+      events_.push_back({MessageEvent::Kind::delivered, p.id, m.sender, p.receiver, topic_name(m.topic), type_name(m.type_hash),
+                         m.bytes.size(), m.sent_step, step, -1, {}});
     due_.push_back(std::move(p));
   });
   filling_ ^= 1;

@@ -2,6 +2,8 @@
 // outbox (in agent order, so the result is independent of threads and processes), updates
 // the channel chain's filter from the states, passes each message and receiver through the
 // stages, and schedules what survives; before each control step it hands out what is due.
+// A real agent's message is offered to simulated agents only: real ones hear it straight from
+// the sender, so they are neither receivers nor drops of it here.
 #pragma once
 
 #include "channel_chain.hpp"
@@ -53,8 +55,10 @@ struct MessageEvent {
   AgentId sender = 0;
   AgentId receiver = 0;       // the sender for `sent`
   std::string_view topic;     // valid for the whole run
+  std::string_view type;      // the message's C++ type, valid for the whole run
   std::size_t bytes = 0;
   std::uint64_t sent_step = 0;
+  std::uint64_t step = 0;     // when it happened: the sending step, or the step a delivery became readable
   int stage = -1;             // dropped: the index of the stage in the chain
   std::string_view reason;    // dropped: valid for the whole run
 };
@@ -72,7 +76,12 @@ public:
   const MessageStats& stats() const { return stats_; }
   // When kept: the events since clear_events() (a step's deliveries, then what it sent and
   // dropped).
-  void keep_events(bool keep) { keep_events_ = keep; }
+  // Kept while anyone asked for them (a trace, observers): each keep_events(true) holds until
+  // a keep_events(false).
+  void keep_events(bool keep) {
+    event_keepers_ += keep ? 1 : (event_keepers_ > 0 ? -1 : 0);
+    keep_events_ = event_keepers_ > 0;
+  }
   void clear_events() { events_.clear(); }
   const std::vector<MessageEvent>& events() const { return events_; }
 
@@ -117,7 +126,9 @@ private:
   ChannelChain chain_;
   std::vector<AgentView> views_;
   std::vector<std::pair<std::size_t, std::size_t>> xy_;  // per agent: indices of its x and y states
+  std::vector<std::uint8_t> real_;  // per agent: 1 for a real agent (SIMULATED: 0); empty when none is
   std::vector<AgentId> senders_;
+  std::vector<Wall> walls_;  // the world's obstacles, edge by edge
   std::vector<FilterTable> tables_;  // cumulative: what stages 0..k let through
   Schedule schedule_;
   // The inboxes of the last two deliveries, agent after agent (a port sorts what it did not
@@ -136,6 +147,7 @@ private:
   std::uint64_t next_id_ = 0;
   MessageStats stats_;
   bool keep_events_ = false;
+  int event_keepers_ = 0;
   std::vector<MessageEvent> events_;
 };
 

@@ -5,9 +5,14 @@
 #include "mailbox.hpp"
 #include "state_database.hpp"
 
+#include <functional>
+#include <string>
 #include <vector>
 
 namespace ascari {
+
+// Where the network side's log lines go (ascari-server prints them on standard error).
+using LogSink = std::function<void(const std::string&)>;
 
 class RemoteAgents {
 public:

@@ -1,6 +1,7 @@
 #include "simulation_run.hpp"
 
 #include "record_writer.hpp"
+#include "trace_writer.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -33,6 +34,11 @@ RunSummary run_simulation(Engine& engine, const RunOptions& options, const std::
     record = std::make_unique<RecordWriter>(options.record, world);
     record->write(db);
   }
+  std::unique_ptr<TraceWriter> trace;
+  if (!options.trace.empty()) {
+    trace = std::make_unique<TraceWriter>(options.trace, db, engine.message_stats(), world.time_step);
+    engine.keep_message_events(true);
+  }
 
   RunSummary summary;
   summary.agents = db.size();
@@ -40,21 +46,44 @@ RunSummary run_simulation(Engine& engine, const RunOptions& options, const std::
   const Clock::time_point start = Clock::now();
   Clock::time_point next_progress = start;
   const std::uint64_t first_step = db.step();
+  // Pacing counts from the last change of speed or the end of the last pause.
+  double speed = options.control ? options.control->speed() : options.real_time_factor;
+  Clock::time_point pace_wall = start;
+  double pace_sim = db.time();
+  double paused_for = 0;
   try {
     while (db.step() < last_step) {
-      if (stop_requested.load(std::memory_order_relaxed)) {
+      if (stop_requested.load(std::memory_order_relaxed) || (options.control && options.control->stop_requested())) {
         summary.interrupted = true;
         break;
       }
+      if (options.control && options.control->holding()) {
+        const Clock::time_point asked = Clock::now();
+        const bool go = options.control->next_step(std::chrono::milliseconds(20));
+        paused_for += seconds_since(asked);
+        pace_wall = Clock::now();
+        pace_sim = db.time();
+        // Also right before stepping on, so that it starts from what it saw while paused.
+        if (options.listener) options.listener->waiting(engine);
+        if (!go) continue;
+      }
+      if (options.control && options.control->speed() != speed) {
+        speed = options.control->speed();
+        pace_wall = Clock::now();
+        pace_sim = db.time();
+      }
       engine.step();
       if (record && db.step() % world.record_every == 0) record->write(db);
-      if (options.real_time_factor > 0) {
-        const auto due = start + std::chrono::duration_cast<Clock::duration>(
-                                     std::chrono::duration<double>((db.time()) / options.real_time_factor));
+      if (trace) trace->write(engine.message_events());
+      if (options.listener) options.listener->stepped(engine);
+      if (options.control) options.control->step_taken();
+      if (speed > 0) {
+        const auto due = pace_wall + std::chrono::duration_cast<Clock::duration>(
+                                         std::chrono::duration<double>((db.time() - pace_sim) / speed));
         if (Clock::now() < due) std::this_thread::sleep_until(due);
       }
       if (options.progress && (db.step() & 63) == 0 && Clock::now() >= next_progress) {
-        const double wall = seconds_since(start);
+        const double wall = seconds_since(start) - paused_for;
         progress_stream << fmt::format("\rt = {:.3f} s  step {}  {:.0f} steps/s  {:.1f}x real time   ", db.time(), db.step(),
                                        static_cast<double>(db.step() - first_step) / wall, db.time() / wall)
                         << std::flush;
@@ -67,13 +96,18 @@ RunSummary run_simulation(Engine& engine, const RunOptions& options, const std::
   }
   if (options.progress) progress_stream << "\n" << std::flush;
   if (record) record->flush();
+  if (trace) {
+    trace->flush();
+    engine.keep_message_events(false);
+  }
   summary.steps = db.step() - first_step;
   summary.sim_time = db.time();
-  summary.wall_time = seconds_since(start);
+  summary.wall_time = seconds_since(start) - paused_for;
   summary.rtf = summary.wall_time > 0 ? summary.sim_time / summary.wall_time : 0;
   summary.time_step = world.time_step;
   summary.messages = engine.message_stats();
   for (std::size_t i = 0; i < db.size(); ++i) summary.agent_names.push_back(db.agent(i).name);
+  if (engine.real_agents()) summary.real_agents = engine.real_agents()->stats();
   return summary;
 }
 
@@ -90,6 +124,23 @@ double delay_quantile(const RunSummary& s, double q) {
   }
   return static_cast<double>(s.messages.delay_steps.rbegin()->first) * s.time_step;
 }
+
+// A line per real agent, and one for the datagrams the real-agent port refused.
+std::string real_agents_text(const RunSummary& s) {
+  if (!s.real_agents) return {};
+  std::string text;
+  for (const RealAgentStats& a : s.real_agents->agents)
+    text += fmt::format("\nreal agent {}: {}; {} state reports taken, {} ignored (out of order); lost {} time{}; messages {} in, {} out, {} "
+                        "undeliverable",
+                        a.name, status_name(a.status), a.reports_taken, a.reports_ignored, a.times_lost, a.times_lost == 1 ? "" : "s",
+                        a.messages_in, a.messages_out, a.undeliverable);
+  if (s.real_agents->refused > 0) {
+    std::string kinds;
+    for (const auto& [kind, count] : s.real_agents->refused_by_kind) kinds += fmt::format("{}{} {}", kinds.empty() ? "" : ", ", count, kind);
+    text += fmt::format("\nreal-agent port UDP {}: {} datagrams refused ({})", s.real_agents->port, s.real_agents->refused, kinds);
+  }
+  return text;
+}
 }  // namespace
 
 std::string summary_text(const RunSummary& s) {
@@ -97,7 +148,7 @@ std::string summary_text(const RunSummary& s) {
                                  s.agents, s.steps, s.sim_time, s.wall_time, s.rtf, s.threads, s.threads == 1 ? "" : "s",
                                  s.interrupted ? ", interrupted" : "");
   const MessageStats& m = s.messages;
-  if (m.sent == 0) return text;
+  if (m.sent == 0) return text + real_agents_text(s);
   text += fmt::format("\nmessages: {} sent, {} deliveries, {} dropped, {} in flight; delay median {:.3f} s, 99% {:.3f} s", m.sent,
                       m.delivered, m.dropped, m.in_flight, delay_quantile(s, 0.5), delay_quantile(s, 0.99));
   for (const StageStats& stage : m.stages)
@@ -106,7 +157,7 @@ std::string summary_text(const RunSummary& s) {
       for (const auto& [reason, count] : stage.reasons) reasons += fmt::format("{}{} {}", reasons.empty() ? "" : ", ", count, reason);
       text += fmt::format("\n  {} dropped {} ({})", stage.plugin, stage.dropped, reasons);
     }
-  return text;
+  return text + real_agents_text(s);
 }
 
 void write_stats_json(const std::filesystem::path& file, const RunSummary& s) {
@@ -151,6 +202,23 @@ void write_stats_json(const std::filesystem::path& file, const RunSummary& s) {
                       {"bytes_received", a.bytes_received}});
   }
   j["agent_messages"] = agents;
+  if (s.real_agents) {
+    nlohmann::ordered_json real;
+    real["port"] = s.real_agents->port;
+    real["datagrams_refused"] = s.real_agents->refused;
+    real["refused"] = s.real_agents->refused_by_kind;
+    real["agents"] = nlohmann::ordered_json::array();
+    for (const RealAgentStats& a : s.real_agents->agents)
+      real["agents"].push_back({{"agent", a.name},
+                                {"status", status_name(a.status)},
+                                {"reports_taken", a.reports_taken},
+                                {"reports_ignored", a.reports_ignored},
+                                {"times_lost", a.times_lost},
+                                {"messages_in", a.messages_in},
+                                {"messages_out", a.messages_out},
+                                {"undeliverable", a.undeliverable}});
+    j["real_agents"] = real;
+  }
   std::ofstream out(file);
   out << j.dump(2) << "\n";
   if (!out) throw std::runtime_error("cannot write the stats file " + file.string());

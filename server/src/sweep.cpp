@@ -1,5 +1,6 @@
 #include "sweep.hpp"
 
+#include "csv.hpp"
 #include "name_list.hpp"
 
 #include <fmt/format.h>
@@ -140,13 +141,6 @@ std::string outcome(int status, const Run& run) {
   if (code == 127 && log.empty()) return "failed: cannot run the server";
   if (code != 0) return "failed: exit status " + std::to_string(code) + (log.empty() ? "" : ": " + log);
   return "ok";
-}
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : c == '\n' ? std::string(" ") : std::string(1, c);
-  return out + "\"";
 }
 
 // The numbers of a stats JSON, nested objects flattened as "object.key" (lists and the

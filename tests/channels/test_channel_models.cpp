@@ -98,7 +98,7 @@ struct World {
     views[i].y = y;
     views[i].radius = radius;
   }
-  AgentStates snapshot(std::uint64_t step = 0) const { return {static_cast<double>(step) * 0.01, step, views, everyone}; }
+  AgentStates snapshot(std::uint64_t step = 0) const { return {static_cast<double>(step) * 0.01, step, views, everyone, {}}; }
 };
 
 bool placed(const AgentView& v) { return std::isfinite(v.x) && std::isfinite(v.y); }
@@ -182,7 +182,8 @@ TEST(Channels, EachBundledChannelDescribesItselfWithItsParameters) {
       {"burst_loss", {"p_good_bad", "p_bad_good", "loss_good", "loss_bad"}},
       {"radio",
        {"tx_power", "reference_loss", "reference_distance", "exponent", "shadowing", "noise_floor", "sensitivity", "modulation", "overhead"}},
-      {"schedule", {"events"}}};
+      {"schedule", {"events"}},
+      {"line_of_sight", {}}};
   for (const auto& [name, keys] : expected) {
     const PluginDescription d = loader().open(name, PluginKind::channel)->description();
     EXPECT_EQ(d.name, name);
@@ -643,6 +644,69 @@ TEST(Radio, ParameterErrorsNameTheirPlace) {
   EXPECT_EQ(init_error("radio", {{"modulation", "fsk"}}), "w.yaml:3:7: modulation must be bpsk or qpsk, got 'fsk'");
   EXPECT_EQ(init_error("radio", {{"shadowing", "-1"}}), "w.yaml:3:7: shadowing must be between 0 and 1000, got -1");
   EXPECT_EQ(init_error("radio", {{"exponent", "steep"}}), "w.yaml:3:7: exponent: expected a number between 0 and 100, got 'steep'");
+}
+
+// ---------------------------------------------------------------------------------------
+// line_of_sight
+
+// Segment a-b crosses wall w: solved for the two segments' parameters, written apart from the
+// plugin's orientation tests. Random worlds have no touching cases.
+bool crosses(double ax, double ay, double bx, double by, const Wall& w) {
+  const double rx = bx - ax, ry = by - ay, sx = w.x2 - w.x1, sy = w.y2 - w.y1;
+  const double d = rx * sy - ry * sx;
+  if (d == 0) return false;
+  const double t = ((w.x1 - ax) * sy - (w.y1 - ay) * sx) / d, u = ((w.x1 - ax) * ry - (w.y1 - ay) * rx) / d;
+  return t >= 0 && t <= 1 && u >= 0 && u <= 1;
+}
+
+TEST(LineOfSight, MatchesBruteForceOnRandomWorlds) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    std::mt19937_64 random(seed);
+    std::uniform_real_distribution<double> at(0, 30), length(1, 8), angle(0, 6.283185307179586);
+    World w(40);
+    for (std::size_t i = 0; i < 40; ++i) w.place(i, at(random), at(random), inf);
+    w.views[7].x = w.views[7].y = nan;  // one agent with no position
+    std::vector<Wall> walls;
+    for (int k = 0; k < 15; ++k) {
+      const double x = at(random), y = at(random), l = length(random), a = angle(random);
+      walls.push_back({x, y, x + l * std::cos(a), y + l * std::sin(a)});
+    }
+    AgentStates states = w.snapshot();
+    states.walls = walls;
+    auto los = stage("line_of_sight", {}, 1, 40);
+    FilterTable table;
+    table.reset(40);
+    los->updateFilter(states, table);
+    std::size_t blocked = 0;
+    for (AgentId s = 0; s < 40; ++s)
+      for (AgentId r = 0; r < 40; ++r) {
+        bool expected = true;
+        if (s != r && s != 7 && r != 7)
+          for (const Wall& wall : walls) expected = expected && !crosses(w.views[s].x, w.views[s].y, w.views[r].x, w.views[r].y, wall);
+        EXPECT_EQ(table.allows(s, r), expected) << "seed " << seed << ": " << s << " -> " << r;
+        blocked += !expected;
+      }
+    EXPECT_GT(blocked, 100u) << "walls block a good part of the pairs";
+  }
+}
+
+TEST(LineOfSight, AfterRangeItOnlyTakesAway) {
+  World w(3);
+  w.place(0, 0, 0, 10);
+  w.place(1, 5, 0, 10);  // behind the wall x = 2
+  w.place(2, 0, 5, 10);  // in sight
+  const std::vector<Wall> walls = {{2, -1, 2, 1}};
+  AgentStates states = w.snapshot();
+  states.walls = walls;
+  FilterTable table;
+  table.reset(3);
+  const std::vector<AgentId> in_range = {1, 2};
+  table.restrict_to(0, in_range);
+  auto los = stage("line_of_sight", {}, 1, 3);
+  los->updateFilter(states, table);
+  EXPECT_FALSE(table.allows(0, 1));
+  EXPECT_TRUE(table.allows(0, 2));
+  EXPECT_TRUE(table.hears_everyone(2) || table.allows(2, 1)) << "2 sees 1 past the wall's end";
 }
 
 // ---------------------------------------------------------------------------------------

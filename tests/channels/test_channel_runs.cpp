@@ -1,12 +1,19 @@
 // Channels in a whole run: beacon agents in the engine, in-process, with COMMUNICATION
 // chains; the router's statistics checked against counts computed by brute force.
+#include "csv.hpp"
 #include "engine.hpp"
+#include "trace_summary.hpp"
+#include "trace_writer.hpp"
+
+#include <fmt/format.h>
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -384,4 +391,61 @@ TEST(ChannelRuns, ScheduleEventErrorsNameTheirPlace) {
   const std::string unknown = error("    - {when: 1, loss: 0.1}\n");
   EXPECT_NE(unknown.find("s.yaml:"), std::string::npos) << unknown;
   EXPECT_NE(unknown.find("unknown key 'when' (known: from, until, cut, loss)"), std::string::npos) << unknown;
+}
+
+// A trace accounts for every message: one line per send, one per pair delivered or dropped,
+// the counts equal to the statistics; ascari-trace's summary says the same.
+TEST(ChannelRuns, TheTraceHasEveryEventAndItsSummaryAgreesWithTheStats) {
+  const WorldConfig world = parse_world(beacon_world("  - plugin: range\n  - plugin: drop\n    probability: 0.25\n"), "trace.yaml", {});
+  PluginLoader p = plugins();
+  Engine engine(world, p, 1);
+  engine.keep_message_events(true);
+  const std::string path = ::testing::TempDir() + "/ascari-trace.csv";
+  {
+    TraceWriter trace(path, engine.database(), engine.message_stats(), world.time_step);
+    for (int k = 0; k < 150; ++k) {
+      engine.step();
+      trace.write(engine.message_events());
+    }
+  }
+  const MessageStats& s = engine.message_stats();
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::uint64_t sent = 0, delivered = 0, dropped = 0;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> f = csv_fields(line);
+    ASSERT_EQ(f.size(), 12u) << line;
+    EXPECT_EQ(f[4], "beacon");
+    if (f[2] == "sent") ++sent;
+    if (f[2] == "delivered") {
+      ++delivered;
+      EXPECT_GE(std::stod(f[9]), 0.01);
+    }
+    if (f[2] == "dropped") {
+      ++dropped;
+      EXPECT_EQ(f[10], "1:drop");
+      EXPECT_EQ(f[11], "random loss");
+    }
+  }
+  EXPECT_EQ(sent, s.sent);
+  EXPECT_EQ(delivered, s.delivered);
+  EXPECT_EQ(dropped, s.dropped);
+  std::ifstream again(path);
+  const std::string summary = summarise_trace(again, "t.csv", {0.5, 3});
+  EXPECT_NE(summary.find(fmt::format("t.csv: {} messages sent; {} (message, receiver) pairs: {} delivered", s.sent, s.delivered + s.dropped,
+                                     s.delivered)),
+            std::string::npos)
+      << summary;
+  EXPECT_NE(summary.find("1:drop"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("[1, 1.5) s"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("links (sender -> receiver), 3 lowest delivery ratio first"), std::string::npos) << summary;
+
+  std::istringstream bad("time,step,event,message,topic,type,sender,receiver,bytes,delay,stage,reason\n0,0,sent,0,t\n");
+  try {
+    summarise_trace(bad, "bad.csv", {});
+    FAIL() << "a short line was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "bad.csv:2: expected 12 fields, got 5");
+  }
 }

@@ -123,3 +123,26 @@ TEST(Wire, RefusesTruncatedTrailingAndForgedPayloads) {
   EXPECT_NE(error_of([&] { decode_payload(forged, s); }).find("does not fit in the"), std::string::npos);
   EXPECT_NE(error_of([&] { decode_payload(std::vector<std::uint8_t>{}, s); }).find("payload does not decode"), std::string::npos);
 }
+
+TEST(Wire, ADatagramHoldsExactlyOneFrame) {
+  FrameEncoder encoder;
+  const auto frame = encoder.encode(FrameType::state_report, 0, 0, StateReport{"r1", 1, {1, 2, 3}});
+  const std::vector<std::uint8_t> whole(frame.begin(), frame.end());
+  EXPECT_EQ(decode_datagram(whole).type, FrameType::state_report);
+  EXPECT_EQ(error_of([&] { decode_datagram(std::vector<std::uint8_t>(whole.begin(), whole.begin() + 10)); }),
+            "a datagram of 10 bytes, shorter than the 24-byte frame header");
+  const std::size_t payload = whole.size() - header_size;
+  EXPECT_EQ(error_of([&] { decode_datagram(std::vector<std::uint8_t>(whole.begin(), whole.end() - 1)); }),
+            "truncated: the header announces " + std::to_string(payload) + " payload bytes, the datagram carries " +
+                std::to_string(payload - 1));
+  std::vector<std::uint8_t> trailing = whole;
+  trailing.push_back(0);
+  EXPECT_EQ(error_of([&] { decode_datagram(trailing); }), "bytes after the frame: the header announces " + std::to_string(payload) +
+                                                              " payload bytes, the datagram carries " + std::to_string(payload + 1));
+  std::vector<std::uint8_t> big = whole;
+  big.resize(max_datagram_size + 1);
+  EXPECT_EQ(error_of([&] { decode_datagram(big); }), "a datagram of 65508 bytes, over the limit of 65507");
+  std::vector<std::uint8_t> announced = whole;
+  announced[14] = 1;  // a payload size of 64 KiB and more
+  EXPECT_NE(error_of([&] { decode_datagram(announced); }).find("is over the limit of 65483"), std::string::npos);
+}

@@ -14,7 +14,9 @@ for project in orbit fading; do
   cmake -S "$work/$project" -B "$work/$project/build" -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
   cmake --build "$work/$project/build" >/dev/null
 done
-"$work/prefix/bin/ascari-server" --list-plugins | grep -q "go_to_goal 1.0 (control law)"
+# grep reads everything: with -q it would stop at the match and, under pipefail, the server's
+# SIGPIPE on a long plugin list would fail the script.
+"$work/prefix/bin/ascari-server" --list-plugins | grep "go_to_goal 1.0 (control law)" >/dev/null
 "$work/prefix/bin/ascari-server" "$work/orbit/world.yaml" --quiet --record "$work/orbit.csv"
 tail -n 1 "$work/orbit.csv" | awk -F, '{ r = sqrt(($3-2)^2 + ($4-3)^2); printf "final distance to centre: %.3f m\n", r; exit !(r > 3.9 && r < 4.1) }'
 

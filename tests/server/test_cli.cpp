@@ -6,6 +6,8 @@
 
 #include <csignal>
 #include <fstream>
+#include <set>
+#include <sstream>
 #include <thread>
 
 using namespace ascari::test;
@@ -148,4 +150,63 @@ TEST(ServerCli, SigintStopsCleanlyWithEverythingFlushed) {
   const long rows = std::count(csv.begin(), csv.end(), '\n') - 1;
   EXPECT_GT(rows, 30);
   EXPECT_EQ(rows % 30, 0) << "every recorded time has all 30 agents";
+}
+
+// --trace, stopped by SIGINT halfway: every message in it has its sent line before its
+// deliveries and drops, the counts are the --stats ones, and ascari-trace sums it up.
+TEST(ServerCli, TraceIsCompleteAfterSigintAndAscariTraceSumsItUp) {
+  const std::string config = write_config("trace.yaml", R"(
+WORLD:
+  TIME_STEP: 0.01
+  BEHAVIORS:
+  - name: bot
+    states: [x, y, theta]
+    control_commands: [v, w]
+    DYNAMIC_MAP: {x: 'v*cos(theta)', y: 'v*sin(theta)', theta: 'w'}
+  AGENTS:
+  - {agent: b, COUNT: 8, BEHAVIOR: bot, CONTROLLER: beacon, INITIAL: {x: 'i', y: 0, theta: 0}, COMMUNICATION_AREA: circle(3)}
+  COMMUNICATION:
+  - plugin: range
+  - plugin: drop
+    probability: 0.2
+)");
+  const std::string trace = temp_path("trace.csv"), stats = temp_path("trace.json");
+  Process p({server, config, "--rtf", "5", "--trace", trace, "--stats", stats, "--quiet"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  p.send(SIGINT);
+  const ProcessResult r = p.wait(std::chrono::seconds(10));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(read_file(stats));
+  std::istringstream lines(read_file(trace));
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line, "time,step,event,message,topic,type,sender,receiver,bytes,delay,stage,reason");
+  std::set<std::string> sent;
+  std::uint64_t delivered = 0, dropped = 0;
+  while (std::getline(lines, line)) {
+    std::vector<std::string> f;
+    std::istringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) f.push_back(cell);
+    ASSERT_GE(f.size(), 9u) << line;
+    if (f[2] == "sent") {
+      sent.insert(f[3]);
+    } else {
+      EXPECT_TRUE(sent.count(f[3])) << "message " << f[3] << " " << f[2] << " before it was sent";
+      (f[2] == "delivered" ? delivered : dropped) += 1;
+    }
+  }
+  EXPECT_EQ(sent.size(), j["messages_sent"].get<std::uint64_t>());
+  EXPECT_EQ(delivered, j["messages_delivered"].get<std::uint64_t>());
+  EXPECT_EQ(dropped, j["messages_dropped"].get<std::uint64_t>());
+  EXPECT_GT(dropped, 0u);
+
+  const ProcessResult summary = run({ASCARI_BIN_DIR "/ascari-trace", trace, "--links", "2"});
+  ASSERT_EQ(summary.exit_code, 0) << summary.err;
+  EXPECT_NE(summary.out.find(std::to_string(sent.size()) + " messages sent"), std::string::npos) << summary.out;
+  EXPECT_NE(summary.out.find("1:drop"), std::string::npos) << summary.out;
+  EXPECT_NE(summary.out.find("random loss " + std::to_string(dropped)), std::string::npos) << summary.out;
+  const ProcessResult bad = run({ASCARI_BIN_DIR "/ascari-trace", config});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("not an ASCARI trace"), std::string::npos) << bad.err;
 }

@@ -39,6 +39,9 @@ private:
 ProcessResult run(const std::vector<std::string>& argv, std::chrono::milliseconds deadline = std::chrono::seconds(60));
 
 std::string read_file(const std::string& path);
+// The port a server wrote to its --port-file (written whole), once it is there; empty when it
+// is not there within `deadline`.
+std::string wait_for_port_file(const std::string& path, std::chrono::milliseconds deadline = std::chrono::seconds(10));
 std::string temp_path(const std::string& name);  // a fresh path in a per-test-process folder
 
 }  // namespace ascari::test

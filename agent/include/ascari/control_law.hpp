@@ -4,6 +4,7 @@
 // binary runs inside the server, in its own agent process, and on a real robot.
 #pragma once
 
+#include <ascari/drawing.hpp>
 #include <ascari/message_port.hpp>
 #include <ascari/plugin.hpp>
 #include <ascari/value.hpp>
@@ -59,6 +60,13 @@ public:
   CommandId command(std::string_view name) const {
     return {detail::index_of(command_names(), name, "control command", this->name())};
   }
+
+  // Shapes in world coordinates that viewers draw over the world (see ascari/drawing.hpp).
+  Drawings& drawings() { return drawings_; }
+  const Drawings& drawings() const { return drawings_; }
+
+private:
+  Drawings drawings_;
 };
 
 // What a control law sees at each control step: time, sensors, actuators.

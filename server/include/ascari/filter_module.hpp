@@ -39,6 +39,11 @@ struct AgentView {
   const Parameters* parameters = nullptr;                   // the agent's entry in the config
 };
 
+// One straight piece of a static obstacle (the world's OBSTACLES: polygon edges and walls).
+struct Wall {
+  double x1 = 0, y1 = 0, x2 = 0, y2 = 0;
+};
+
 // A read-only snapshot of the world for channels.
 struct AgentStates {
   double time = 0;
@@ -47,6 +52,7 @@ struct AgentStates {
   // The agents that send this step, ascending: only their rows of the FilterTable are read,
   // so a stage may skip everyone else.
   std::span<const AgentId> senders;
+  std::span<const Wall> walls;  // static: the same at every step
 };
 
 // Who may hear whom this step, per sender: everyone (the default) or a sorted list. A stage

@@ -1,0 +1,3 @@
+#include "gui_cli.hpp"
+
+int main(int argc, char** argv) { return ascari::gui::gui_main(argc, argv); }

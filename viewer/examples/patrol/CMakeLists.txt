@@ -1,0 +1,1 @@
+ascari_add_control_law(patrol patrol.cpp)
