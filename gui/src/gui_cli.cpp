@@ -22,7 +22,7 @@ std::optional<double> number_at_least(const QString& text, double low) {
 }  // namespace
 
 int gui_main(int argc, char** argv) {
-  viewer::offscreen_for(argc, argv, {"--help", "-h", "--version", "-v"});
+  viewer::offscreen_for(argc, argv, {"--help", "-h", "--version", "-v", "--screenshot"});
   QApplication app(argc, argv);
   QApplication::setApplicationName("ascari-gui");
   QApplication::setApplicationVersion(ASCARI_VERSION);

@@ -256,7 +256,7 @@ std::uint64_t events_so_far(const Engine& engine) {
 
 void ObserverServer::keep_events(Engine& engine, bool keep) {
   if (keep == keeping_events_) return;
-  engine.keep_message_events(keep);
+  engine.keep_message_events(keep || options_.events_kept_anyway);
   keeping_events_ = keep;
 }
 

@@ -37,6 +37,7 @@ struct ObserverOptions {
   double rate = 30;                    // snapshots per second, at most, to each observer
   std::size_t max_connections = 64;    // observers and control connections together
   std::size_t max_events = 1000;       // message events per snapshot; more are only counted
+  bool events_kept_anyway = false;     // the run keeps every message event (--trace): never switch them off
   std::chrono::milliseconds handshake_timeout{5000};
   std::chrono::milliseconds linger{200};  // at the end, for observers to take the last frames
 };

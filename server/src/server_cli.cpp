@@ -178,6 +178,7 @@ std::unique_ptr<ObserverServer> listen_for_observers(const Flags& flags, observe
   options.bind = flags.bind;
   options.port = flags.observer_port.value_or(options.port);
   options.token = flags.token;
+  options.events_kept_anyway = !flags.trace.empty();
   std::unique_ptr<ObserverServer> observers;
   try {
     observers = std::make_unique<ObserverServer>(std::move(description), control, options, log_line);

@@ -109,6 +109,8 @@ std::string wait_for_port_file(const std::string& path, std::chrono::millisecond
 std::string temp_path(const std::string& name) {
   static const std::filesystem::path folder = [] {
     auto p = std::filesystem::temp_directory_path() / ("ascari-test-" + std::to_string(getpid()));
+    // A pid comes back: what an earlier process left here (a port file) must not be read as ours.
+    std::filesystem::remove_all(p);
     std::filesystem::create_directories(p);
     return p;
   }();

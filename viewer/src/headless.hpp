@@ -1,6 +1,6 @@
-// Qt without a display aborts ("could not load the Qt platform plugin xcb"). What draws no
-// window (--help, --version, --screenshot) needs none: it asks for the offscreen platform,
-// unless the user chose one (QT_QPA_PLATFORM).
+// Qt without a display aborts ("could not load the Qt platform plugin xcb"). What nobody
+// looks at (--help, --version, --screenshot) needs none: it asks for the offscreen platform,
+// unless the user chose one (QT_QPA_PLATFORM). Child processes inherit the choice.
 #pragma once
 
 #include <QByteArray>

@@ -40,6 +40,10 @@ ViewerWindow::ViewerWindow(Scene& scene, QWidget* parent)
   follow_->setEnabled(false);
   follow_->setToolTip("Keep the selected agent in the middle");
   connect(follow_, &QAction::toggled, view_, &WorldView::set_follow);
+  connect(view_, &WorldView::following_changed, follow_, [this](bool on) {
+    const QSignalBlocker quiet(follow_);
+    follow_->setChecked(on);
+  });
   auto* layers_button = new QToolButton(this);
   layers_button->setText("Layers");
   layers_button->setMenu(layers_);
@@ -72,7 +76,7 @@ ViewerWindow::ViewerWindow(Scene& scene, QWidget* parent)
 
   connect(view_, &WorldView::selection_changed, this, [this] {
     follow_->setEnabled(view_->selected().has_value());
-    if (!view_->selected()) follow_->setChecked(false);
+    if (!view_->selected()) view_->set_follow(false);
     refresh_info();
   });
   // The panel follows the selected agent's state ten times a second.
@@ -87,6 +91,7 @@ ViewerWindow::ViewerWindow(Scene& scene, QWidget* parent)
 
 void ViewerWindow::watch(ObserverClient& client) {
   connect(&client, &ObserverClient::world_changed, view_, &WorldView::world_changed);
+  connect(&client, &ObserverClient::world_changed, this, &ViewerWindow::forget_layer_toggles);
   connect(&client, &ObserverClient::scene_changed, view_, &WorldView::scene_changed);
   connect(&client, &ObserverClient::status_changed, status_, &QLabel::setText);
   status_->setText(client.status());
@@ -127,11 +132,17 @@ void ViewerWindow::play(ReplayPlayer& player) {
   view_->world_changed();
 }
 
+void ViewerWindow::forget_layer_toggles() {
+  for (QAction* a : drawing_toggles_) delete a;
+  drawing_toggles_.clear();
+}
+
 void ViewerWindow::add_layer_toggles() {
   const std::vector<std::string>& names = scene_.drawing_layers();
-  for (; drawing_toggles_ < names.size(); ++drawing_toggles_) {
-    const std::string name = names[drawing_toggles_];
+  while (drawing_toggles_.size() < names.size()) {
+    const std::string name = names[drawing_toggles_.size()];
     QAction* a = layers_->addAction("drawing: " + QString::fromStdString(name));
+    drawing_toggles_.push_back(a);
     a->setCheckable(true);
     a->setChecked(!view_->options().layers.hidden_drawings.count(name));
     connect(a, &QAction::toggled, this, [this, name](bool on) {

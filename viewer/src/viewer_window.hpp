@@ -29,12 +29,13 @@ public:
 
 private:
   void add_layer_toggles();
+  void forget_layer_toggles();  // a new world: its drawing layers are not known yet
   void refresh_info();
 
   Scene& scene_;
   WorldView* view_;
   QMenu* layers_;
-  std::size_t drawing_toggles_ = 0;  // drawing layers with a toggle already
+  std::vector<QAction*> drawing_toggles_;  // one per drawing layer known, in the scene's order
   QAction* follow_;
   QPlainTextEdit* info_;
   QLabel* status_;

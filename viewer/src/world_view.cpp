@@ -32,7 +32,10 @@ void WorldView::fit_all() {
 }
 
 void WorldView::set_follow(bool follow) {
-  follow_ = follow;
+  if (follow_ != follow) {
+    follow_ = follow;
+    emit following_changed(follow_);
+  }
   follow_selected();
   update();
 }
@@ -121,7 +124,7 @@ void WorldView::mouseMoveEvent(QMouseEvent* e) {
   last_mouse_ = e->localPos();
   if (!dragging_ && (e->localPos() - pressed_at_).manhattanLength() < 4) return;
   dragging_ = true;
-  follow_ = false;  // dragging the view away ends following
+  set_follow(false);  // dragging the view away ends following
   moved_ = true;
   view_.cx -= delta.x() / view_.scale;
   view_.cy += delta.y() / view_.scale;

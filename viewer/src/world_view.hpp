@@ -35,6 +35,7 @@ public slots:
 
 signals:
   void selection_changed();
+  void following_changed(bool following);
 
 protected:
   void paintEvent(QPaintEvent* event) override;
