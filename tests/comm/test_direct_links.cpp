@@ -24,19 +24,6 @@ namespace {
 
 const std::string agent_bin = std::string(ASCARI_BIN_DIR) + "/ascari-agent";
 
-// A UDP port nobody uses right now (the kernel's choice, released at once).
-int free_udp_port() {
-  const int s = socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t size = sizeof a;
-  getsockname(s, reinterpret_cast<sockaddr*>(&a), &size);
-  close(s);
-  return ntohs(a.sin_port);
-}
-
 void send_udp(int port, const std::vector<std::uint8_t>& bytes) {
   const int s = socket(AF_INET, SOCK_DGRAM, 0);
   sockaddr_in a{};

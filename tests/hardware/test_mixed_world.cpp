@@ -11,10 +11,6 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -22,20 +18,6 @@
 
 using namespace ascari::test;
 
-namespace {
-// A UDP port nobody uses now, for the real agent's ADDRESS.
-std::uint16_t free_udp_port() {
-  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t size = sizeof a;
-  getsockname(fd, reinterpret_cast<sockaddr*>(&a), &size);
-  close(fd);
-  return ntohs(a.sin_port);
-}
-}  // namespace
 
 TEST(MixedWorld, SimulatedAgentsAvoidARealRobotOnTheFirmware) {
   RobotBench robot("mixed_world");

@@ -43,5 +43,8 @@ std::string read_file(const std::string& path);
 // is not there within `deadline`.
 std::string wait_for_port_file(const std::string& path, std::chrono::milliseconds deadline = std::chrono::seconds(10));
 std::string temp_path(const std::string& name);  // a fresh path in a per-test-process folder
+// A loopback UDP port nobody uses right now (the kernel's choice, released at once), for a
+// real agent's ADDRESS.
+int free_udp_port();
 
 }  // namespace ascari::test

@@ -26,6 +26,7 @@
 // the behaviour has control commands of these names, the counters are written there at every
 // control step, so that tests and records can see them: beacon_sent, beacon_heard,
 // beacon_heard_from, beacon_gaps.
+#include <ascari/periodic.hpp>
 #include <ascari/transceiver.hpp>
 
 #include <algorithm>
@@ -106,6 +107,7 @@ public:
     heard_from_out_ = find(commands, "beacon_heard_from");
     gaps_out_ = find(commands, "beacon_gaps");
 
+    broadcast_ = ascari::Periodic(parameters_.period, parameters_.offset);
     channel_ = std::make_unique<ascari::Transceiver<BeaconMessage>>(agent, parameters_.topic);
     next_counter_.reserve(8);  // now, next to the rest of this agent in memory
     message_.padding.assign(parameters_.payload, 0xa5);
@@ -122,18 +124,13 @@ public:
     if (v_) step.command(ascari::CommandId{*v_}, parameters_.v);
     if (w_) step.command(ascari::CommandId{*w_}, parameters_.w);
 
-    const double t = step.time();
-    // A tolerance well below any time step, so that k * TIME_STEP meets n * period.
-    const double tolerance = 1e-6 * parameters_.period;
-    if (t + tolerance >= next_send_) {
+    if (broadcast_.due(step.time())) {
       message_.x = x_ ? step.states()[*x_] : nan();
       message_.y = y_ ? step.states()[*y_] : nan();
       message_.theta = theta_ ? step.states()[*theta_] : nan();
       message_.counter = sent_;
       channel_->send(message_);
       ++sent_;
-      // The next broadcast time after t, counted from the offset (no drift from summing).
-      next_send_ = parameters_.offset + (std::floor((t + tolerance - parameters_.offset) / parameters_.period) + 1) * parameters_.period;
     }
     if (sent_out_) step.command(ascari::CommandId{*sent_out_}, static_cast<double>(sent_));
     if (heard_out_) step.command(ascari::CommandId{*heard_out_}, static_cast<double>(heard_));
@@ -142,7 +139,7 @@ public:
   }
 
   void reset() override {
-    next_send_ = parameters_.offset;
+    broadcast_.reset();
     sent_ = heard_ = gaps_ = 0;
     next_counter_.clear();
   }
@@ -173,7 +170,7 @@ private:
   std::optional<std::size_t> sent_out_, heard_out_, heard_from_out_, gaps_out_;
   std::unique_ptr<ascari::Transceiver<BeaconMessage>> channel_;
   BeaconMessage message_;
-  double next_send_ = 0;
+  ascari::Periodic broadcast_;
   std::uint64_t sent_ = 0, heard_ = 0, gaps_ = 0;
   std::vector<std::pair<std::uint32_t, std::uint64_t>> next_counter_;  // (sender id, counter expected next), by id
 };

@@ -23,6 +23,7 @@
 //   k_v, k_w, v_max, w_max, tolerance   the steering (as go_to_goal)
 // States x, y, theta and commands v, w are required.
 #include <ascari/neighbours.hpp>
+#include <ascari/periodic.hpp>
 #include <ascari/steering.hpp>
 #include <ascari/transceiver.hpp>
 
@@ -49,19 +50,15 @@ public:
             "1.0",
             "Go to `goal` avoiding neighbours known from their broadcast states: attraction plus biased repulsion, "
             "and no forward motion while a neighbour is ahead closer than safety + margin.",
-            {{"goal", "", "goal point [x, y] in metres"},
-             {"safety", "0.5", "distance (m) never to go below"},
-             {"margin", "0.3", "braking starts this much (m) farther"},
-             {"influence", "2.5", "neighbours farther (m) are ignored"},
-             {"repulsion", "1.5", "gain of the repulsion"},
-             {"bias", "-0.5", "angle (rad) the repulsion is turned by; negative: to the right"},
-             {"period", "0.1", "seconds between broadcasts (> 0)"},
-             {"memory", "0.5", "seconds a neighbour's state counts after it was sent (> 0)"},
-             {"k_v", "0.5", "speed gain (1/s)"},
-             {"k_w", "2", "turn gain (1/s)"},
-             {"v_max", "1", "speed limit (m/s)"},
-             {"w_max", "2", "turn-rate limit (rad/s)"},
-             {"tolerance", "0.05", "distance (m) to the goal at which to stop"}}};
+            ascari::Steering::parameters({{"goal", "", "goal point [x, y] in metres"},
+                                          {"safety", "0.5", "distance (m) never to go below"},
+                                          {"margin", "0.3", "braking starts this much (m) farther"},
+                                          {"influence", "2.5", "neighbours farther (m) are ignored"},
+                                          {"repulsion", "1.5", "gain of the repulsion"},
+                                          {"bias", "-0.5", "angle (rad) the repulsion is turned by; negative: to the right"},
+                                          {"period", "0.1", "seconds between broadcasts (> 0)"},
+                                          {"memory", "0.5", "seconds a neighbour's state counts after it was sent (> 0)"}},
+                                         "distance (m) to the goal at which to stop")};
   }
 
   void init(ascari::AgentSetup& agent) override {
@@ -72,13 +69,9 @@ public:
     influence_ = p.number_in("influence", 2.5, 1e-9, 1e6);
     repulsion_ = p.number_in("repulsion", 1.5, 0, 1e6);
     bias_ = p.number_in("bias", -0.5, -3.2, 3.2);
-    period_ = p.number_in("period", 0.1, 1e-9, 1e12);
+    broadcast_ = ascari::Periodic(p.number_in("period", 0.1, 1e-9, 1e12));
     memory_ = p.number_in("memory", 0.5, 1e-9, 1e12);
-    steering_.k_v = p.get("k_v", steering_.k_v);
-    steering_.k_w = p.get("k_w", steering_.k_w);
-    steering_.v_max = p.get("v_max", steering_.v_max);
-    steering_.w_max = p.get("w_max", steering_.w_max);
-    steering_.tolerance = p.get("tolerance", steering_.tolerance);
+    steering_ = ascari::Steering::from(p);
     x_ = agent.state("x");
     y_ = agent.state("y");
     theta_ = agent.state("theta");
@@ -126,23 +119,19 @@ public:
     step.command(v_, command.v);
     step.command(w_, command.w);
 
-    const double tolerance = 1e-6 * period_;
-    if (t + tolerance >= next_send_) {
-      channel_->send(Pose{x, y, theta, command.v});
-      next_send_ = (std::floor((t + tolerance) / period_) + 1) * period_;
-    }
+    if (broadcast_.due(t)) channel_->send(Pose{x, y, theta, command.v});
   }
 
   void reset() override {
     neighbours_.clear();
-    next_send_ = 0;
+    broadcast_.reset();
   }
   void destroy() override {}
 
 private:
   std::array<double, 2> goal_{};
-  double safety_ = 0.5, margin_ = 0.3, influence_ = 2.5, repulsion_ = 1.5, bias_ = -0.5, period_ = 0.1, memory_ = 0.5;
-  double next_send_ = 0;
+  double safety_ = 0.5, margin_ = 0.3, influence_ = 2.5, repulsion_ = 1.5, bias_ = -0.5, memory_ = 0.5;
+  ascari::Periodic broadcast_;
   ascari::Steering steering_;
   ascari::StateId x_{}, y_{}, theta_{};
   ascari::CommandId v_{}, w_{};

@@ -17,10 +17,10 @@
 // When the behaviour has a control command named consensus_value, the current value is
 // written there at every control step (records and tests read it). Other commands stay 0.
 #include <ascari/neighbours.hpp>
+#include <ascari/periodic.hpp>
 #include <ascari/transceiver.hpp>
 
 #include <algorithm>
-#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
@@ -44,7 +44,7 @@ public:
     const ascari::Parameters& p = agent.parameters();
     initial_ = p.get("value", 0.0);
     epsilon_ = p.number_in("epsilon", 0.1, 1e-12, 1e12);
-    period_ = p.number_in("period", 0.1, 1e-9, 1e12);
+    update_ = ascari::Periodic(p.number_in("period", 0.1, 1e-9, 1e12));
     const std::vector<std::string>& commands = agent.command_names();
     const auto it = std::find(commands.begin(), commands.end(), "consensus_value");
     if (it != commands.end()) value_out_ = ascari::CommandId{static_cast<std::size_t>(it - commands.begin())};
@@ -55,28 +55,27 @@ public:
 
   void control(ascari::ControlStep& step) override {
     heard_.hear(channel_->receive());  // the latest value of each neighbour counts once per update
-    const double tolerance = 1e-6 * period_;
-    if (step.time() + tolerance >= next_update_) {
+    if (update_.due(step.time())) {
       double pull = 0;
       for (const auto& n : heard_) pull += n.data - x_;
       x_ += epsilon_ * pull;
       heard_.clear();
       channel_->send(x_);
-      next_update_ = (std::floor((step.time() + tolerance) / period_) + 1) * period_;
     }
     if (value_out_) step.command(*value_out_, x_);
   }
 
   void reset() override {
     x_ = initial_;
-    next_update_ = 0;
+    update_.reset();
     heard_.clear();
   }
   void destroy() override {}
 
 private:
-  double initial_ = 0, epsilon_ = 0.1, period_ = 0.1;
-  double x_ = 0, next_update_ = 0;
+  double initial_ = 0, epsilon_ = 0.1;
+  ascari::Periodic update_;
+  double x_ = 0;
   std::optional<ascari::CommandId> value_out_;
   std::unique_ptr<ascari::Transceiver<double>> channel_;
   ascari::Neighbours<double> heard_;  // since the last update

@@ -13,22 +13,13 @@ public:
     return {"go_to_goal",
             "1.0",
             "Drives a unicycle (x, y, theta; v, w) to the point `goal`, slowing down as it arrives.",
-            {{"goal", "", "goal point [x, y] in metres"},
-             {"k_v", "0.5", "speed gain (1/s): v = k_v * distance"},
-             {"k_w", "2.0", "turn gain (1/s): w = k_w * heading error"},
-             {"v_max", "1.0", "speed limit (m/s)"},
-             {"w_max", "2.0", "turn-rate limit (rad/s)"},
-             {"tolerance", "0.05", "distance (m) at which the agent stops"}}};
+            ascari::Steering::parameters({{"goal", "", "goal point [x, y] in metres"}}, "distance (m) at which the agent stops")};
   }
 
   void init(ascari::AgentSetup& agent) override {
     const ascari::Parameters& p = agent.parameters();
     goal_ = p.get<std::array<double, 2>>("goal");
-    steering_.k_v = p.get("k_v", steering_.k_v);
-    steering_.k_w = p.get("k_w", steering_.k_w);
-    steering_.v_max = p.get("v_max", steering_.v_max);
-    steering_.w_max = p.get("w_max", steering_.w_max);
-    steering_.tolerance = p.get("tolerance", steering_.tolerance);
+    steering_ = ascari::Steering::from(p);
     x_ = agent.state("x");
     y_ = agent.state("y");
     theta_ = agent.state("theta");

@@ -12,10 +12,10 @@
 //
 // States x, y, theta and commands v, w are required.
 #include <ascari/neighbours.hpp>
+#include <ascari/periodic.hpp>
 #include <ascari/steering.hpp>
 #include <ascari/transceiver.hpp>
 
-#include <cmath>
 #include <memory>
 #include <string>
 
@@ -32,31 +32,21 @@ struct Position {
 class Rendezvous : public ascari::ControlLaw {
 public:
   static ascari::PluginDescription describe() {
-    const ascari::Steering s;
-    using ascari::Value;
     return {"rendezvous",
             "1.0",
             "Leaderless rendezvous of unicycles: broadcast the position, steer toward the centroid of the positions "
             "heard from neighbours (and one's own).",
-            {{"period", "0.1", "seconds between broadcasts (> 0)"},
-             {"memory", "0.5", "seconds a neighbour's position counts after it was sent (> 0)"},
-             {"topic", "rendezvous", "topic of the broadcasts"},
-             {"k_v", Value::format_number(s.k_v), "speed gain (1/s)"},
-             {"k_w", Value::format_number(s.k_w), "turn gain (1/s)"},
-             {"v_max", Value::format_number(s.v_max), "speed limit (m/s)"},
-             {"w_max", Value::format_number(s.w_max), "turn-rate limit (rad/s)"},
-             {"tolerance", Value::format_number(s.tolerance), "distance (m) to the centroid at which to stop"}}};
+            ascari::Steering::parameters({{"period", "0.1", "seconds between broadcasts (> 0)"},
+                                          {"memory", "0.5", "seconds a neighbour's position counts after it was sent (> 0)"},
+                                          {"topic", "rendezvous", "topic of the broadcasts"}},
+                                         "distance (m) to the centroid at which to stop")};
   }
 
   void init(ascari::AgentSetup& agent) override {
     const ascari::Parameters& p = agent.parameters();
-    period_ = p.number_in("period", 0.1, 1e-9, 1e12);
+    broadcast_ = ascari::Periodic(p.number_in("period", 0.1, 1e-9, 1e12));
     memory_ = p.number_in("memory", 0.5, 1e-9, 1e12);
-    steering_.k_v = p.get("k_v", steering_.k_v);
-    steering_.k_w = p.get("k_w", steering_.k_w);
-    steering_.v_max = p.get("v_max", steering_.v_max);
-    steering_.w_max = p.get("w_max", steering_.w_max);
-    steering_.tolerance = p.get("tolerance", steering_.tolerance);
+    steering_ = ascari::Steering::from(p);
     x_ = agent.state("x");
     y_ = agent.state("y");
     theta_ = agent.state("theta");
@@ -79,21 +69,18 @@ public:
     const ascari::UnicycleCommand c = steering_.toward(x, y, step.state(theta_), cx / count, cy / count);
     step.command(v_, c.v);
     step.command(w_, c.w);
-    const double tolerance = 1e-6 * period_;
-    if (t + tolerance >= next_send_) {
-      channel_->send(Position{x, y});
-      next_send_ = (std::floor((t + tolerance) / period_) + 1) * period_;
-    }
+    if (broadcast_.due(t)) channel_->send(Position{x, y});
   }
 
   void reset() override {
     neighbours_.clear();
-    next_send_ = 0;
+    broadcast_.reset();
   }
   void destroy() override {}
 
 private:
-  double period_ = 0.1, memory_ = 0.5, next_send_ = 0;
+  ascari::Periodic broadcast_;
+  double memory_ = 0.5;
   ascari::Steering steering_;
   ascari::StateId x_{}, y_{}, theta_{};
   ascari::CommandId v_{}, w_{};
