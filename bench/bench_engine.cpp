@@ -2,6 +2,8 @@
 //   paper scenario: 30 unicycles, TIME_STEP 0.001, go_to_goal every step, --threads 1 (RTF)
 //   1,000 agents at 1 and 2 threads (agent-steps/s)
 //   10,000 agents: resident memory after loading and after running
+//   the ground truth (closest approach, collisions) per step, 10,000 agents on a ring and
+//   10,000 spread at random over a square
 // Usage: bench_engine [seconds per measurement, default 2]
 #include "engine.hpp"
 #include "scenario.hpp"
@@ -63,6 +65,31 @@ int main(int argc, char** argv) {
       fmt::print("1000 agents, {}, {} thread{}: {:.2f} M agent-steps/s ({:.1f} ns per agent-step)\n", dynamics, threads,
                  threads == 1 ? "" : "s", big.agent_steps_per_second / 1e6, 1e9 / big.agent_steps_per_second);
     }
+  }
+  for (const bool square : {false, true}) {
+    // On a ring of 50 m the agents are 3 cm apart, many of them close in x; at random in a
+    // square of 1 km they are far apart. Both as after 20 steps, the order by x already known.
+    WorldConfig world = parse_world(bench::ring_world(10000, false), "ring.yaml", {});
+    world.collision_distance = 0.01;
+    PluginLoader plugins({ASCARI_PLUGIN_DIR});
+    Engine engine(world, plugins, 1);
+    for (int k = 0; k < 20; ++k) engine.step();
+    StateDatabase& db = engine.database();
+    std::uint64_t seed = 1;
+    if (square)
+      for (std::size_t i = 0; i < db.size(); ++i) {
+        seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+        db.state(i)[0] = static_cast<double>(seed >> 40) / (1 << 24) * 1000;
+        db.state(i)[1] = static_cast<double>((seed >> 16) & 0xffffff) / (1 << 24) * 1000;
+      }
+    GroundTruth truth(db, world.collision_distance);
+    truth.update(db);
+    const auto start = Clock::now();
+    int updates = 0;
+    for (; std::chrono::duration<double>(Clock::now() - start).count() < seconds / 4; ++updates) truth.update(db);
+    const double per_update = std::chrono::duration<double>(Clock::now() - start).count() / updates;
+    fmt::print("ground truth, 10000 agents {}: {:.1f} us per step\n", square ? "at random in a square of 1 km" : "on a ring of 50 m",
+               per_update * 1e6);
   }
   {
     const double before = resident_mib();

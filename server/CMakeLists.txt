@@ -3,6 +3,8 @@ add_library(ascari_server STATIC
   src/channel_chain.cpp
   src/message_router.cpp
   src/engine.cpp
+  src/ground_truth.cpp
+  src/world_plugin_host.cpp
   src/observer_control.cpp
   src/observer_server.cpp
   src/observer_world.cpp

@@ -4,6 +4,7 @@
 #include "frame_buffer.hpp"
 #include "frame_codec.hpp"
 #include "mail_frames.hpp"
+#include "publication.hpp"
 
 #include <boost/asio.hpp>
 
@@ -122,14 +123,13 @@ void AgentProcess::run() {
   if (welcome.seed != world_.seed) world_ = load_world_file(config_path_, LoadOverrides{welcome.seed});
 
   PluginLoader plugins(default_plugin_path(world_.directory));
-  std::vector<std::string> all_names;
-  for (const AgentConfig& a : world_.agents) all_names.push_back(a.name);
-  const AgentDirectory directory(std::move(all_names));
+  const AgentDirectory directory(world_.sender_names);
   TopicDirectory topics;
   std::vector<Mailbox> mailboxes(names_.size());
   std::vector<InboxFiller> inboxes(names_.size());
   std::vector<std::unique_ptr<MailboxPort>> ports;
   std::vector<std::unique_ptr<ControlLawHost>> laws;
+  std::vector<PublicationTracker> publications(names_.size());
   std::vector<std::size_t> state_counts;
   wire::StepCommands commands;
   for (std::size_t k = 0; k < names_.size(); ++k) {
@@ -137,7 +137,7 @@ void AgentProcess::run() {
     state_counts.push_back(world_.behaviors[a->behavior].states.size());
     ports.push_back(std::make_unique<MailboxPort>(directory, topics, welcome.agent_ids[k], mailboxes[k]));
     laws.push_back(a->controller.empty() ? nullptr : std::make_unique<ControlLawHost>(world_, *a, plugins, *ports[k]));
-    commands.agents.push_back({welcome.agent_ids[k], std::vector<double>(world_.behaviors[a->behavior].commands.size(), 0.0), {}});
+    commands.agents.push_back({welcome.agent_ids[k], std::vector<double>(world_.behaviors[a->behavior].commands.size(), 0.0), {}, {}});
   }
   const std::uint32_t sender = welcome.agent_ids.front();
   auto tell_failure = [&](const ControlLawError& e) {
@@ -185,6 +185,7 @@ void AgentProcess::run() {
         sent.resize(mailboxes[k].outbox.size());
         for (std::size_t m = 0; m < sent.size(); ++m) to_frame(mailboxes[k].outbox.begin()[m], topics, sent[m]);
         mailboxes[k].outbox.clear();
+        if (laws[k]) publications[k].collect(laws[k]->drawings(), laws[k]->metrics(), commands.agents[k].published);
       }
     } catch (const ControlLawError& e) {
       tell_failure(e);

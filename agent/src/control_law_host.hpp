@@ -45,6 +45,7 @@ public:
   const std::vector<std::string>& command_names() const override { return behavior_->commands; }
   const Parameters& parameters() const override { return agent_->parameters; }
   const Parameters& world() const override { return world_->world; }
+  const std::vector<std::string>& agents() const override { return world_->agent_names; }
   double control_period() const override { return world_->control_period(); }
   std::uint64_t seed() const override { return agent_->seed; }
   MessagePort& messages() override { return *port_; }

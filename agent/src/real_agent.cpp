@@ -132,7 +132,7 @@ void append_number(std::string& out, double x) {
 struct RealAgent::Parts {
   Parts(const WorldConfig& w, const AgentConfig& a, RealAgentOptions o, std::function<void(const std::string&)> l)
       : world(w), agent(a), options(std::move(o)), log(std::move(l)), plugins(default_plugin_path(w.directory)),
-        directory(names_of(w)), self(*directory.find(a.name)), port(directory, topics, self, mailbox), link(a.address) {
+        directory(w.sender_names), self(*directory.find(a.name)), port(directory, topics, self, mailbox), link(a.address) {
     for (std::size_t i = 0; i < w.agents.size(); ++i) {
       const AgentConfig& peer = w.agents[i];
       if (peer.simulated || i == self) continue;
@@ -158,12 +158,6 @@ struct RealAgent::Parts {
       for (const std::string& c : w.behaviors[a.behavior].commands) header += "," + c;
       record << header << "\n";
     }
-  }
-
-  static std::vector<std::string> names_of(const WorldConfig& w) {
-    std::vector<std::string> names;
-    for (const AgentConfig& a : w.agents) names.push_back(a.name);
-    return names;
   }
 
   // Messages that arrived at the agent's address become its next inbox.

@@ -15,6 +15,8 @@ void to_frame(const IncomingMessage& message, const TopicDirectory& topics, wire
 }
 
 void from_frame(wire::Delivery&& delivery, TopicDirectory& topics, const AgentDirectory& agents, InboxFiller& inbox) {
+  if (delivery.sender >= agents.size())
+    throw wire::ProtocolError("a message from sender " + std::to_string(delivery.sender) + ", the world has " + std::to_string(agents.size()));
   topics.add_type({delivery.type_hash, delivery.type_name});
   auto message = std::make_shared<SharedMessage>();
   message->sender = delivery.sender;

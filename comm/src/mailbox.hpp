@@ -22,6 +22,7 @@ public:
   const std::string& name(std::uint32_t id) const { return names_[id]; }
   const std::uint32_t* find(std::string_view name) const;
   std::size_t size() const { return names_.size(); }
+  const std::vector<std::string>& names() const { return names_; }
 
 private:
   std::vector<std::string> names_;

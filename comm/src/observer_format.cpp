@@ -1,5 +1,7 @@
 #include "observer_format.hpp"
 
+#include "publication.hpp"
+
 #include <cmath>
 #include <string>
 
@@ -97,19 +99,17 @@ void Snapshot::validate(const World& world) const {
     check(e.sender < n && e.receiver < n, "event between agents " + std::to_string(e.sender) + " and " + std::to_string(e.receiver));
     check(e.topic < names.size() && e.reason < names.size(), "event name index out of range");
   }
+  for (const Hearing& h : hearing) {
+    check(h.sender < n, "hearing of agent " + std::to_string(h.sender));
+    for (std::uint32_t r : h.receivers) check(r < n, "agent " + std::to_string(h.sender) + " heard by agent " + std::to_string(r));
+  }
 }
 
 void DrawingSet::validate(const World& world) const {
   for (const Layer& l : layers) {
-    check(l.agent < world.agents.size(), "layer '" + l.name + "' of agent " + std::to_string(l.agent));
-    for (const Shape& s : l.shapes) {
-      check(s.kind >= Shape::Kind::points && s.kind <= Shape::Kind::text, "shape kind " + std::to_string(static_cast<int>(s.kind)));
-      check(s.kind == Shape::Kind::points || s.kind == Shape::Kind::polyline || s.kind == Shape::Kind::polygon
-                ? !s.points.empty()
-                : s.points.size() == 1,
-            "a shape with " + std::to_string(s.points.size()) + " points in layer '" + l.name + "'");
-      check(std::isfinite(s.size) && std::isfinite(s.radius), "a shape of non-finite size in layer '" + l.name + "'");
-    }
+    check(l.agent < world.agents.size() + world.world_plugins.size(), "layer '" + l.name + "' of agent " + std::to_string(l.agent));
+    for (const Shape& s : l.shapes)
+      if (const std::string fault = shape_fault(s); !fault.empty()) check(false, fault + " in layer '" + l.name + "'");
   }
 }
 

@@ -23,7 +23,7 @@ namespace ascari::observer {
 using wire::ProtocolError;
 
 inline constexpr std::uint32_t magic = 0x314F5341;  // "ASO1" on the wire
-inline constexpr std::uint16_t protocol_version = 1;
+inline constexpr std::uint16_t protocol_version = 2;  // 2: snapshots say who can hear whom
 inline constexpr std::size_t header_size = 20;
 inline constexpr std::uint32_t max_hello_payload = 4096;            // what an observer may send
 inline constexpr std::uint32_t max_published_payload = 256u << 20;  // what a viewer accepts
@@ -120,6 +120,7 @@ struct World {
   std::vector<Behavior> behaviors;
   std::vector<Agent> agents;
   std::vector<Stage> channel;   // the COMMUNICATION chain
+  std::vector<Stage> world_plugins;  // WORLD_PLUGINS: drawing layers of agent index N + k are the k-th's
   template <class Archive> void serialize(Archive& a) {
     wire::text(a, config);
     a(time_step, control_period, duration);
@@ -127,6 +128,7 @@ struct World {
     wire::list(a, behaviors);
     wire::list(a, agents);
     wire::list(a, channel);
+    wire::list(a, world_plugins);
   }
 
   // Where agent i's state and command start in a snapshot's flat vectors, and their sums.
@@ -148,6 +150,17 @@ struct Event {
   template <class Archive> void serialize(Archive& a) { a(kind, sender, receiver, topic, stage, reason); }
 };
 
+// Whom one sender could reach when it last sent (within the last second of simulated time),
+// as the channel stages' updateFilter() left it; a sender that reaches everyone is not listed.
+struct Hearing {
+  std::uint32_t sender = 0;
+  std::vector<std::uint32_t> receivers;  // ascending
+  template <class Archive> void serialize(Archive& a) {
+    a(sender);
+    wire::list(a, receivers);
+  }
+};
+
 struct Snapshot {
   double time = 0;
   double rtf = 0;    // measured over the last second of wall time
@@ -160,6 +173,10 @@ struct Snapshot {
   std::vector<std::string> names;     // topics and drop reasons the events refer to
   std::vector<Event> events;
   std::uint64_t events_omitted = 0;  // over the per-snapshot limit, counted only
+  // Who can hear whom, from the server's filter table; false when nobody knows (a replay, a
+  // world without channel stages): a viewer may then work it out from the areas.
+  bool hearing_known = false;
+  std::vector<Hearing> hearing;
   template <class Archive> void serialize(Archive& a) {
     a(time, rtf, speed, paused, observers);
     wire::list(a, states);
@@ -167,14 +184,15 @@ struct Snapshot {
     wire::list(a, frozen);
     wire::list(a, names);
     wire::list(a, events);
-    a(events_omitted);
+    a(events_omitted, hearing_known);
+    wire::list(a, hearing);
   }
   // Throws ProtocolError unless the vectors fit `world` and every index is in range.
   void validate(const World& world) const;
 };
 
 struct Layer {
-  std::uint32_t agent = 0;  // who publishes it
+  std::uint32_t agent = 0;  // who publishes it: an agent, or N + k for the k-th world plugin
   std::string name;
   std::vector<Shape> shapes;
   template <class Archive> void serialize(Archive& a) {
@@ -227,18 +245,6 @@ private:
 };
 
 }  // namespace ascari::observer
-
-namespace ascari {
-// The drawing types on the wire (found by cereal through argument-dependent lookup).
-template <class Archive> void serialize(Archive& a, Point& p) { a(p.x, p.y); }
-template <class Archive> void serialize(Archive& a, Color& c) { a(c.r, c.g, c.b, c.a); }
-template <class Archive> void serialize(Archive& a, Shape& s) {
-  a(s.kind);
-  wire::list(a, s.points);
-  a(s.color, s.size, s.radius, s.filled);
-  wire::text(a, s.text);
-}
-}  // namespace ascari
 
 template <class Payload>
 std::vector<std::uint8_t> ascari::observer::encode(FrameType type, std::uint64_t step, const Payload& payload) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <ascari/detail/byte_stream.hpp>
+#include <ascari/drawing.hpp>
 
 #include <cereal/cereal.hpp>
 
@@ -18,7 +19,7 @@
 namespace ascari::wire {
 
 inline constexpr std::uint32_t magic = 0x31435341;  // "ASC1" on the wire
-inline constexpr std::uint16_t protocol_version = 1;
+inline constexpr std::uint16_t protocol_version = 2;  // 2: step commands carry what the laws published
 inline constexpr std::size_t header_size = 24;
 inline constexpr std::uint32_t default_max_payload = 16u << 20;
 // Real agents send one frame per UDP datagram: the largest UDP payload over IPv4.
@@ -187,14 +188,63 @@ struct StepState {
   }
 };
 
+// What a control law published since its last step commands (see Publisher): the drawing
+// layers that changed, whole; the metric values that changed; the series samples added.
+struct DrawingLayer {
+  std::string name;
+  std::vector<Shape> shapes;
+  template <class Archive> void serialize(Archive& a) {
+    text(a, name);
+    list(a, shapes);
+  }
+};
+struct MetricValue {
+  std::string name;
+  double value = 0;
+  template <class Archive> void serialize(Archive& a) {
+    text(a, name);
+    a(value);
+  }
+};
+struct MetricSample {
+  double time = 0, value = 0;
+  template <class Archive> void serialize(Archive& a) { a(time, value); }
+};
+struct MetricSamples {
+  std::string name;
+  std::vector<MetricSample> samples;
+  template <class Archive> void serialize(Archive& a) {
+    text(a, name);
+    list(a, samples);
+  }
+};
+struct Publication {
+  std::vector<DrawingLayer> layers;
+  std::vector<MetricValue> values;
+  std::vector<MetricSamples> series;
+  template <class Archive> void serialize(Archive& a) {
+    list(a, layers);
+    list(a, values);
+    list(a, series);
+  }
+  bool empty() const { return layers.empty() && values.empty() && series.empty(); }
+  void clear() {
+    layers.clear();
+    values.clear();
+    series.clear();
+  }
+};
+
 struct AgentCommand {
   std::uint32_t agent = 0;
   std::vector<double> command;
   std::vector<Outgoing> outbox;
+  Publication published;
   template <class Archive> void serialize(Archive& a) {
     a(agent);
     list(a, command);
     list(a, outbox);
+    a(published);
   }
 };
 
@@ -255,3 +305,15 @@ struct DirectMessage {
 };
 
 }  // namespace ascari::wire
+
+namespace ascari {
+// The drawing types on the wire (found by cereal through argument-dependent lookup).
+template <class Archive> void serialize(Archive& a, Point& p) { a(p.x, p.y); }
+template <class Archive> void serialize(Archive& a, Color& c) { a(c.r, c.g, c.b, c.a); }
+template <class Archive> void serialize(Archive& a, Shape& s) {
+  a(s.kind);
+  wire::list(a, s.points);
+  a(s.color, s.size, s.radius, s.filled);
+  wire::text(a, s.text);
+}
+}  // namespace ascari

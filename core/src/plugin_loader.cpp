@@ -18,6 +18,7 @@ const char* kind_name(PluginKind kind) {
     case PluginKind::control_law: return "control law";
     case PluginKind::dynamics: return "dynamics";
     case PluginKind::channel: return "channel";
+    case PluginKind::world: return "world";
   }
   return "unknown kind";
 }

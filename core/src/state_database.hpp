@@ -43,6 +43,9 @@ public:
     return {commands_.data() + agents_[i].command_offset, agents_[i].command_count};
   }
 
+  // Every agent's state, one after the other: agent i's starts at agent(i).state_offset.
+  std::span<const double> all_states() const { return states_; }
+
   // A frozen agent keeps its last state and zero commands: its process was lost and the
   // world goes on without it (ON_AGENT_FAILURE: freeze).
   bool frozen(std::size_t i) const { return frozen_[i] != 0; }

@@ -79,12 +79,17 @@ struct WorldConfig {
   std::uint64_t control_every = 1;  // CONTROL_PERIOD in steps
   std::uint64_t record_every = 1;   // RECORD_PERIOD in steps
   double state_timeout = 0.5;       // STATE_TIMEOUT: seconds without a state report before a real agent is stale
+  std::optional<double> collision_distance;  // COLLISION_DISTANCE: agents closer than this collide
   std::string on_agent_failure = "stop";  // ON_AGENT_FAILURE: stop | freeze
   NamedValues constants;            // numeric world variables, usable in expressions
   Parameters world;                 // every world variable
   std::vector<BehaviorConfig> behaviors;
   std::vector<AgentConfig> agents;
+  std::vector<std::string> agent_names;  // of `agents`, in order: what AgentSetup::agents() shows
+  // Whom messages can come from: the agents, then each world plugin as "world/PLUGIN".
+  std::vector<std::string> sender_names;
   std::vector<ChannelStageConfig> communication;  // empty: ideal delivery
+  std::vector<ChannelStageConfig> world_plugins;  // WORLD_PLUGINS, the same shape: a plugin and its parameters
   std::vector<Obstacle> obstacles;
   std::vector<std::string> warnings;  // "file:line:column: warning: ..."
 

@@ -23,7 +23,8 @@ namespace {
 
 const std::vector<std::string> world_keys = {"BEHAVIORS", "DYNAMIC_MAP",   "AGENTS",        "TIME_STEP", "INTEGRATOR",
                                              "SEED",      "DURATION",      "CONTROL_PERIOD", "RECORD_PERIOD",
-                                             "PROCESS",   "ON_AGENT_FAILURE", "COMMUNICATION", "STATE_TIMEOUT", "OBSTACLES"};
+                                             "PROCESS",   "ON_AGENT_FAILURE", "COMMUNICATION", "STATE_TIMEOUT", "OBSTACLES",
+                                             "COLLISION_DISTANCE", "WORLD_PLUGINS"};
 const std::vector<std::string> behavior_keys = {"name", "states", "control_commands", "DYNAMIC_MAP", "dynamics"};
 const std::vector<std::string> agent_keys = {"agent",     "BEHAVIOR",   "INITIAL", "COMMUNICATION_AREA", "SIMULATED",
                                              "CONTROLLER", "COUNT",     "PROCESS", "ADDRESS",            "ROBOT"};
@@ -69,6 +70,8 @@ public:
     read_behaviors(fields);
     read_agents(fields);
     read_communication(fields);
+    world_.sender_names = world_.agent_names;
+    read_world_plugins(fields);
     read_obstacles(fields);
     return std::move(world_);
   }
@@ -440,6 +443,11 @@ private:
       if (!(d > 0) || !std::isfinite(d)) fail(f->value, "STATE_TIMEOUT: expected a positive number of seconds, got " + f->value.Scalar());
       world_.state_timeout = d;
     }
+    if (const Field* f = find(fields, "COLLISION_DISTANCE")) {
+      const double d = number(f->value, "COLLISION_DISTANCE");
+      if (!(d > 0) || !std::isfinite(d)) fail(f->value, "COLLISION_DISTANCE: expected a positive distance in metres, got " + f->value.Scalar());
+      world_.collision_distance = d;
+    }
   }
 
   // One of a few names, with a "did you mean" for a near miss.
@@ -660,18 +668,37 @@ private:
   // ---- agents -----------------------------------------------------------------------------
   // COMMUNICATION: a list of stages, each `plugin: NAME` and that plugin's parameters.
   void read_communication(const std::vector<Field>& fields) {
-    const Field* f = find(fields, "COMMUNICATION");
-    if (!f) return;
+    world_.communication = read_plugin_list(fields, "COMMUNICATION", "channel stage", "channel");
+  }
+  void read_world_plugins(const std::vector<Field>& fields) {
+    world_.world_plugins = read_plugin_list(fields, "WORLD_PLUGINS", "world plugin", "world plugin");
+    for (const ChannelStageConfig& w : world_.world_plugins) {
+      // A plugin given by its path is named by its file: "plugins/tasks.so" sends as "world/tasks".
+      const std::string name = "world/" + std::filesystem::path(w.plugin).stem().string();
+      if (std::find(world_.sender_names.begin(), world_.sender_names.end(), name) != world_.sender_names.end())
+        throw ConfigError(w.where, "WORLD_PLUGINS: '" + w.plugin + "' twice: each world plugin's messages come from '" + name +
+                                       "', which must be unique");
+      world_.sender_names.push_back(name);
+    }
+  }
+
+  // A list of `- plugin: NAME` entries with the plugin's parameters.
+  std::vector<ChannelStageConfig> read_plugin_list(const std::vector<Field>& fields, const char* key, const char* item_kind,
+                                                   const std::string& owner) {
+    std::vector<ChannelStageConfig> out;
+    const Field* f = find(fields, key);
+    if (!f) return out;
+    const std::string k = key;
     if (!f->value.IsSequence())
-      fail(f->value, "COMMUNICATION: expected a list of channel stages (- plugin: NAME, then its parameters), got " + kind_of(f->value));
+      fail(f->value, k + ": expected a list of " + item_kind + "s (- plugin: NAME, then its parameters), got " + kind_of(f->value));
     for (const YAML::Node& item : f->value) {
-      if (!item.IsMap()) fail(item, "COMMUNICATION: expected a stage (plugin: NAME and its parameters), got " + kind_of(item));
+      if (!item.IsMap()) fail(item, k + ": expected a " + item_kind + " (plugin: NAME and its parameters), got " + kind_of(item));
       const std::vector<Field> sf = fields_of(item);
       const Field* plugin = find(sf, "plugin");
-      if (!plugin) fail(item, "COMMUNICATION: a stage without 'plugin' (the channel plugin's name)" + misspelt(sf, "plugin"));
+      if (!plugin) fail(item, k + ": a " + item_kind + " without 'plugin' (the plugin's name)" + misspelt(sf, "plugin"));
       ChannelStageConfig stage;
       stage.plugin = scalar(plugin->value, "plugin");
-      if (stage.plugin.empty()) fail(plugin->value, "plugin: expected a channel plugin name or a path to a .so, got an empty text");
+      if (stage.plugin.empty()) fail(plugin->value, "plugin: expected a " + owner + " plugin name or a path to a .so, got an empty text");
       stage.where = text_at(plugin->value);
       Value::Map parameters;
       for (const Field& p : sf) {
@@ -679,9 +706,10 @@ private:
         stage.keys.emplace_back(p.key, at(p.key_node));
         parameters.push_back({p.key, to_value(p.value, world_.constants, nullptr)});
       }
-      stage.parameters = Parameters(Value(std::move(parameters), at(item).str()), "channel '" + stage.plugin + "'");
-      world_.communication.push_back(std::move(stage));
+      stage.parameters = Parameters(Value(std::move(parameters), at(item).str()), owner + " '" + stage.plugin + "'");
+      out.push_back(std::move(stage));
     }
+    return out;
   }
 
   void read_agents(const std::vector<Field>& fields) {
@@ -756,6 +784,7 @@ private:
       for (const Field& f : af)
         if (!is_agent_key(f.key)) parameters.push_back({f.key, to_value(f.value, names, &random)});
       agent.parameters = Parameters(Value(std::move(parameters), at(item).str()), "agent '" + agent.name + "'");
+      world_.agent_names.push_back(agent.name);
       world_.agents.push_back(std::move(agent));
     }
   }

@@ -154,7 +154,7 @@ private:
 AgentServer::AgentServer(const StateDatabase& database, std::vector<bool> remote, std::string config_digest, std::uint64_t seed,
                          const NetworkOptions& options, LogSink log)
     : acceptor_(io_), database_(&database), remote_(std::move(remote)), digest_(std::move(config_digest)), seed_(seed),
-      options_(options), log_(std::move(log)), owner_(database.size(), nullptr) {
+      options_(options), log_(std::move(log)), owner_(database.size(), nullptr), published_(database.size()) {
   boost::system::error_code ec;
   const asio::ip::address address = asio::ip::make_address(options.bind, ec);
   if (ec) throw std::runtime_error("--bind: '" + options.bind + "' is not an IP address");
@@ -313,6 +313,14 @@ void AgentServer::receive_commands(StateDatabase& database, std::vector<Mailbox>
       Outbox& outbox = mailboxes[i].outbox;
       outbox.clear();
       for (wire::Outgoing& m : in.outbox) from_frame(m, topics, outbox.add());
+      if (in.published.empty()) continue;
+      if (!published_[i]) published_[i] = std::make_unique<PublishedCopy>();
+      try {
+        apply(in.published, *published_[i]);
+      } catch (const wire::ProtocolError& e) {
+        throw AgentProcessError("agent '" + database.agent(i).name + "' (process) at step " + std::to_string(database.step()) +
+                                ": published " + e.what());
+      }
     }
   }
   std::vector<std::size_t> lost;

@@ -14,17 +14,10 @@ unsigned choose_thread_count(unsigned requested, std::size_t agents) {
   return static_cast<unsigned>(std::clamp<std::size_t>(agents / 256, 1, cores));
 }
 
-namespace {
-std::vector<std::string> agent_names(const WorldConfig& world) {
-  std::vector<std::string> names;
-  for (const AgentConfig& a : world.agents) names.push_back(a.name);
-  return names;
-}
-}  // namespace
-
 Engine::Engine(const WorldConfig& world, PluginLoader& plugins, unsigned threads, std::vector<bool> remote)
-    : world_(&world), database_(world), directory_(agent_names(world)), mailboxes_(world.agents.size()),
-      router_(world, database_, directory_, topics_, ChannelChain(world, plugins)), pool_(choose_thread_count(threads, world.agents.size())) {
+    : world_(&world), database_(world), directory_(world.sender_names), mailboxes_(world.agents.size()),
+      router_(world, database_, directory_, topics_, ChannelChain(world, plugins)), pool_(choose_thread_count(threads, world.agents.size())),
+      ground_truth_(database_, world.collision_distance) {
   remote.resize(world.agents.size(), false);
   for (const BehaviorConfig& b : world.behaviors) models_.push_back(std::make_shared<const BehaviorModel>(b, world, plugins));
   for (std::size_t i = 0; i < world.agents.size(); ++i) {
@@ -44,6 +37,10 @@ Engine::Engine(const WorldConfig& world, PluginLoader& plugins, unsigned threads
     if (control_laws_.back()) control_laws_.back()->init();
   }
   for (unsigned w = 0; w < pool_.size(); ++w) workspaces_.emplace_back(models_);
+  for (std::size_t k = 0; k < world.world_plugins.size(); ++k) {
+    world_plugins_.push_back(std::make_unique<WorldPluginHost>(world, k, plugins, directory_, topics_));
+    world_plugins_.back()->init();
+  }
 }
 
 Engine::~Engine() {
@@ -59,6 +56,7 @@ void Engine::finish() {
   finished_ = true;
   for (auto& law : control_laws_)
     if (law) law->destroy();
+  for (auto& w : world_plugins_) w->destroy();
 }
 
 void Engine::control(std::size_t begin, std::size_t end, double t, std::uint64_t k) {
@@ -90,6 +88,7 @@ void Engine::step() {
   const bool control_due = k % world_->control_every == 0;
   router_.clear_events();
   if (control_due) router_.deliver(mailboxes_, k, t);
+  if (control_due && !world_plugins_.empty()) update_world();
   // Real agents' reports and messages in, and what was just delivered to them out.
   if (real_) real_->exchange(database_, mailboxes_, topics_, control_due);
   if (!remote_ || !remote_->active()) {
@@ -110,16 +109,43 @@ void Engine::step() {
     for_all_agents([&](unsigned worker, std::size_t begin, std::size_t end) { integrate(worker, begin, end, t); });
   }
   database_.set_clock(k + 1, static_cast<double>(k + 1) * world_->time_step);
+  ground_truth_.update(database_);
   // The paper's Figure 3: after integration, update the communication filter (from the
   // states at k + 1, which the channels see with that time) and forward what step k sent.
-  if (control_due) router_.route(mailboxes_, database_, k, t);
+  if (control_due) {
+    for (auto& w : world_plugins_)
+      for (std::size_t i = 0; i < mailboxes_.size(); ++i)
+        for (const OutgoingMessage& m : mailboxes_[i].outbox) w->hear(m, static_cast<std::uint32_t>(i), k, t);
+    router_.route(mailboxes_, database_, k, t);
+    for (auto& w : world_plugins_) router_.publish(w->outbox(), w->sender(), k, t);
+  }
+}
+
+void Engine::update_world() {
+  const AgentStates states = router_.states_now(database_);
+  for (auto& w : world_plugins_) w->update(states);
+}
+
+const Drawings* Engine::drawings(std::size_t i) const {
+  if (i >= control_laws_.size()) return &world_plugins_.at(i - control_laws_.size())->drawings();
+  if (const ControlLawHost* law = control_laws_[i].get()) return &law->drawings();
+  const PublishedCopy* copy = remote_ ? remote_->published(i) : nullptr;
+  return copy ? &copy->drawings : nullptr;
+}
+
+const Metrics* Engine::metrics(std::size_t i) const {
+  if (const ControlLawHost* law = control_laws_[i].get()) return &law->metrics();
+  const PublishedCopy* copy = remote_ ? remote_->published(i) : nullptr;
+  return copy ? &copy->metrics : nullptr;
 }
 
 void Engine::reset() {
   database_.reset(*world_);
+  ground_truth_ = GroundTruth(database_, world_->collision_distance);
   for (Mailbox& m : mailboxes_) m = Mailbox{};
   for (auto& law : control_laws_)
     if (law) law->reset();
+  for (auto& w : world_plugins_) w->reset();
 }
 
 }  // namespace ascari

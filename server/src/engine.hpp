@@ -7,11 +7,13 @@
 #pragma once
 
 #include "control_law_host.hpp"
+#include "ground_truth.hpp"
 #include "integration.hpp"
 #include "mailbox.hpp"
 #include "message_router.hpp"
 #include "remote_agents.hpp"
 #include "state_database.hpp"
+#include "world_plugin_host.hpp"
 #include "worker_pool.hpp"
 
 #include <memory>
@@ -53,6 +55,8 @@ public:
   // keeps them until a call with false: a trace and the observers ask separately.
   void keep_message_events(bool keep) { router_.keep_events(keep); }
   const std::vector<MessageEvent>& message_events() const { return router_.events(); }
+  // Who could hear whom at the last control step (see MessageRouter::filter): for viewers.
+  const MessageRouter& router() const { return router_; }
   const AgentDirectory& directory() const { return directory_; }
   TopicDirectory& topics() { return topics_; }
   const WorldConfig& world() const { return *world_; }
@@ -60,9 +64,19 @@ public:
   // Agent i's control law in this process, or null (no CONTROLLER, or it runs in an agent
   // process); between steps, for what it publishes (its drawings).
   const ControlLawHost* control_law(std::size_t i) const { return control_laws_[i].get(); }
+  // What agent i's control law published, wherever it runs (in an agent process: as its last
+  // commands brought it); null when it has no control law or published nothing yet. Drawings
+  // of i = N + k: the k-th world plugin's.
+  const Drawings* drawings(std::size_t i) const;
+  const Metrics* metrics(std::size_t i) const;
+  // The WORLD_PLUGINS, in order; their sender ids follow the agents'.
+  const std::vector<std::unique_ptr<WorldPluginHost>>& world_plugins() const { return world_plugins_; }
+  // Distances and collisions on the true states, up to the last step.
+  const GroundTruthStats& ground_truth() const { return ground_truth_.stats(); }
 
 private:
   void control(std::size_t begin, std::size_t end, double t, std::uint64_t k);
+  void update_world();  // before the control laws, at a control step
   void integrate(unsigned worker, std::size_t begin, std::size_t end, double t);
   template <class Pass>
   void for_all_agents(const Pass& pass);
@@ -77,8 +91,10 @@ private:
   std::vector<std::shared_ptr<const BehaviorModel>> models_;
   std::vector<std::unique_ptr<DynamicsModule>> dynamics_;
   std::vector<std::unique_ptr<ControlLawHost>> control_laws_;  // null for agents without CONTROLLER
+  std::vector<std::unique_ptr<WorldPluginHost>> world_plugins_;
   std::vector<Workspace> workspaces_;                          // one per thread
   WorkerPool pool_;
+  GroundTruth ground_truth_;
   RemoteAgents* remote_ = nullptr;
   RealAgents* real_ = nullptr;
   bool finished_ = false;

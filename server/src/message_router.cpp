@@ -39,7 +39,7 @@ MessageRouter::MessageRouter(const WorldConfig& world, const StateDatabase& data
   }
 }
 
-void MessageRouter::update_filters(const StateDatabase& database) {
+AgentStates MessageRouter::states_now(const StateDatabase& database) {
   for (std::size_t i = 0; i < views_.size(); ++i) {
     AgentView& v = views_[i];
     v.state = database.state(i);
@@ -47,7 +47,12 @@ void MessageRouter::update_filters(const StateDatabase& database) {
     v.x = x < v.state.size() ? v.state[x] : std::nan("");
     v.y = y < v.state.size() ? v.state[y] : std::nan("");
   }
-  const AgentStates states{database.time(), database.step(), views_, senders_, walls_};
+  return {database.time(), database.step(), views_, {}, walls_};
+}
+
+void MessageRouter::update_filters(const StateDatabase& database) {
+  AgentStates states = states_now(database);
+  states.senders = senders_;
   for (std::size_t k = 0; k < chain_.size(); ++k) {
     if (k == 0) {
       tables_[0].reset(views_.size());
@@ -169,6 +174,7 @@ void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_
     if (from_real) std::erase_if(candidates_, [&](const Candidate& c) { return real_[c.receiver] != 0; });
   } else {
     for (AgentId r : out.to) {
+      if (r >= n) continue;  // to a world plugin: it hears every message on its topics anyway
       if (from_real && real_[r]) continue;
       std::size_t excluded_by = chain_.size();
       for (std::size_t k = 0; k < chain_.size() && excluded_by == chain_.size(); ++k)
@@ -220,12 +226,39 @@ void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_
   }
 }
 
+void MessageRouter::publish(Outbox& outbox, AgentId sender, std::uint64_t sent_step, double sent_at) {
+  const std::size_t n = views_.size();
+  for (OutgoingMessage& out : outbox) {
+    ++stats_.world_sent;
+    const std::shared_ptr<SharedMessage> stored = fresh_message();
+    stored->sender = sender;
+    stored->topic = out.topic;
+    stored->type_hash = out.type_hash;
+    stored->sent_at = sent_at;
+    stored->sent_step = sent_step;
+    stored->bytes.swap(out.bytes);
+    const auto deliver_to = [&](AgentId r) { schedule_.add(sent_step + 1, {r, stored, 0}); };
+    if (out.broadcast) {
+      for (AgentId r = 0; r < n; ++r) deliver_to(r);
+    } else {
+      for (AgentId r : out.to)
+        if (r < n) deliver_to(r);
+    }
+  }
+  outbox.clear();
+}
+
 void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step, double time) {
   for (AgentId r : receivers_) mailboxes[r].inbox = {};
   receivers_.clear();
   due_.clear();
   schedule_.for_each_due(step, [&](Pending& p) {
     const SharedMessage& m = *p.message;
+    if (m.sender >= views_.size()) {
+      ++stats_.world_delivered;
+      due_.push_back(std::move(p));
+      return;
+    }
     --stats_.in_flight;
     ++stats_.delivered;
     stats_.bytes_delivered += m.bytes.size();

@@ -43,6 +43,8 @@ struct MessageStats {
   std::vector<AgentMessageStats> agents;
   std::vector<StageStats> stages;
   std::map<std::uint64_t, std::uint64_t> delay_steps;  // delivery delay in steps -> deliveries
+  // What world plugins published (not in the counts above: they pass no channel).
+  std::uint64_t world_sent = 0, world_delivered = 0;
 };
 
 // What happened to a message, for traces and observers. A message sent is one event; then
@@ -70,6 +72,12 @@ public:
 
   // After step k's control laws ran and the world was integrated: route every outbox.
   void route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step, double sent_at);
+  // Every agent as channels see them, at the database's step (for world plugins); valid until
+  // the states change.
+  AgentStates states_now(const StateDatabase& database);
+  // A world plugin's messages of step k (sender N + its index): to every agent, or those
+  // named, readable at the next control step, past the channel chain.
+  void publish(Outbox& outbox, AgentId sender, std::uint64_t sent_step, double sent_at);
   // Before the control laws of step k: fill the inboxes with what is due.
   void deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step, double time);
 
@@ -84,6 +92,11 @@ public:
   }
   void clear_events() { events_.clear(); }
   const std::vector<MessageEvent>& events() const { return events_; }
+  // The agents that sent at the last route(), and whom each could reach as the stages'
+  // updateFilter() left it (null without stages: everyone): only those senders' rows are
+  // filled in. Valid until the next route().
+  std::span<const AgentId> senders() const { return senders_; }
+  const FilterTable* filter() const { return tables_.empty() ? nullptr : &tables_.back(); }
 
 private:
   struct Pending {

@@ -278,6 +278,7 @@ void ObserverServer::stepped(Engine& engine) {
     pending_events_.insert(pending_events_.end(), events.begin(), events.begin() + static_cast<std::ptrdiff_t>(std::min(room, events.size())));
     if (pending_events_.size() >= options_.max_events) keep_events(engine, false);
   }
+  note_reach(engine);
   start_watching(engine);
   offer_stage(engine);
 }
@@ -304,6 +305,26 @@ void ObserverServer::offer_stage(Engine& engine) {
   keep_events(engine, true);
 }
 
+void ObserverServer::note_reach(const Engine& engine) {
+  const FilterTable* filter = engine.router().filter();
+  const StateDatabase& db = engine.database();
+  // The router fills the filter in only after a control step.
+  if (!filter || db.step() == 0 || (db.step() - 1) % engine.world().control_every != 0) return;
+  reach_.resize(db.size());
+  for (const AgentId sender : engine.router().senders()) {
+    Reach& r = reach_[sender];
+    r.known = true;
+    r.time = db.time();
+    r.everyone = filter->hears_everyone(sender);
+    if (r.everyone) {
+      r.receivers.clear();
+    } else {
+      const std::span<const AgentId> receivers = filter->receivers(sender);
+      r.receivers.assign(receivers.begin(), receivers.end());
+    }
+  }
+}
+
 void ObserverServer::stage(const Engine& engine) {
   const StateDatabase& db = engine.database();
   Staged& s = staged_;
@@ -327,17 +348,29 @@ void ObserverServer::stage(const Engine& engine) {
   s.events_omitted += so_far - counted_events_ - pending_events_.size();
   counted_events_ = so_far;
   pending_events_.clear();
+  s.hearing_known = engine.router().filter() != nullptr;
+  std::size_t rows = 0, pairs = 0;
+  for (std::size_t i = 0; i < reach_.size() && pairs < options_.max_hearing; ++i) {
+    const Reach& r = reach_[i];
+    if (!r.known || r.everyone || db.time() - r.time > options_.hearing_memory) continue;
+    if (s.hearing.size() <= rows) s.hearing.emplace_back();
+    s.hearing[rows].sender = static_cast<std::uint32_t>(i);
+    s.hearing[rows++].receivers.assign(r.receivers.begin(), r.receivers.end());  // keeps its buffer from snapshot to snapshot
+    pairs += r.receivers.size();
+  }
+  s.hearing.resize(rows);
   // Drawings only change inside a step, on the run's thread: reading them here is safe.
   std::uint64_t revision = 0;
-  for (std::size_t i = 0; i < db.size(); ++i)
-    if (const ControlLawHost* law = engine.control_law(i)) revision += law->drawings().revision();
+  const std::size_t publishers = db.size() + engine.world_plugins().size();
+  for (std::size_t i = 0; i < publishers; ++i)
+    if (const Drawings* d = engine.drawings(i)) revision += d->revision();
   if (revision != drawings_revision_) {
     drawings_revision_ = revision;
     s.drawings_changed = true;
     s.drawings.layers.clear();
-    for (std::size_t i = 0; i < db.size(); ++i)
-      if (const ControlLawHost* law = engine.control_law(i))
-        for (const Drawing& d : law->drawings().layers()) s.drawings.layers.push_back({static_cast<std::uint32_t>(i), d.name(), d.shapes()});
+    for (std::size_t i = 0; i < publishers; ++i)
+      if (const Drawings* drawings = engine.drawings(i))
+        for (const Drawing& d : drawings->layers()) s.drawings.layers.push_back({static_cast<std::uint32_t>(i), d.name(), d.shapes()});
   }
   s.fresh = true;
 }
@@ -437,12 +470,15 @@ void ObserverServer::publish_staged() {
     s.events.push_back({static_cast<observer::Event::Kind>(e.kind), e.sender, e.receiver, name(e.topic), e.stage,
                         e.kind == MessageEvent::Kind::dropped ? name(e.reason) : 0});
   s.events_omitted = t.events_omitted;
+  s.hearing_known = t.hearing_known;
+  s.hearing.swap(t.hearing);
   const Frame frame = std::make_shared<const std::vector<std::uint8_t>>(observer::encode(observer::FrameType::snapshot, t.step, s));
   for (const auto& c : connections_) c->offer(frame, Connection::Slot::snapshot);
   // Hand the buffers back for reuse.
   s.states.swap(t.states);
   s.commands.swap(t.commands);
   s.frozen.swap(t.frozen);
+  s.hearing.swap(t.hearing);
 }
 
 void ObserverServer::welcome(const std::shared_ptr<Connection>& c) {

@@ -37,6 +37,8 @@ struct ObserverOptions {
   double rate = 30;                    // snapshots per second, at most, to each observer
   std::size_t max_connections = 64;    // observers and control connections together
   std::size_t max_events = 1000;       // message events per snapshot; more are only counted
+  std::size_t max_hearing = 100000;    // who-hears-whom pairs per snapshot; more are left out
+  double hearing_memory = 1;           // seconds of simulated time a sender's reach is shown after it sent
   bool events_kept_anyway = false;     // the run keeps every message event (--trace): never switch them off
   std::chrono::milliseconds handshake_timeout{5000};
   std::chrono::milliseconds linger{200};  // at the end, for observers to take the last frames
@@ -74,9 +76,19 @@ private:
     std::uint64_t events_omitted = 0;
     bool drawings_changed = false;
     observer::DrawingSet drawings;
+    bool hearing_known = false;
+    std::vector<observer::Hearing> hearing;
+  };
+  // Whom a sender could reach when it last sent (run thread).
+  struct Reach {
+    bool known = false;
+    bool everyone = true;
+    double time = 0;
+    std::vector<std::uint32_t> receivers;
   };
 
   void note_clock(const Engine& engine);
+  void note_reach(const Engine& engine);
   void keep_events(Engine& engine, bool keep);
   void start_watching(Engine& engine);  // the first events kept are the next step's
   void stage(const Engine& engine);  // with staging_mutex_ held
@@ -121,6 +133,7 @@ private:
   std::vector<MessageEvent> pending_events_;  // since the last snapshot
   std::uint64_t counted_events_ = 0;          // the run's events so far, at the last snapshot
   std::uint64_t drawings_revision_ = 0;
+  std::vector<Reach> reach_;  // per agent
 
   std::thread thread_;  // last: it starts once everything above exists
 };

@@ -61,6 +61,7 @@ observer::World describe_world(const WorldConfig& world, const std::vector<bool>
                         i < remote.size() && remote[i], settings(a.parameters)});
   }
   for (const ChannelStageConfig& s : world.communication) w.channel.push_back({s.plugin, settings(s.parameters)});
+  for (const ChannelStageConfig& s : world.world_plugins) w.world_plugins.push_back({s.plugin, settings(s.parameters)});
   return w;
 }
 

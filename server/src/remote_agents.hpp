@@ -3,6 +3,7 @@
 #pragma once
 
 #include "mailbox.hpp"
+#include "publication.hpp"
 #include "state_database.hpp"
 
 #include <functional>
@@ -24,6 +25,9 @@ public:
   virtual void send_states(const StateDatabase& database, std::vector<Mailbox>& mailboxes, const TopicDirectory& topics) = 0;
   // Their commands, and what they sent into their mailboxes' outboxes.
   virtual void receive_commands(StateDatabase& database, std::vector<Mailbox>& mailboxes, TopicDirectory& topics) = 0;
+  // What agent i's control law published (drawings, metrics), as its last commands brought
+  // it; null when it published nothing or does not run elsewhere.
+  virtual const PublishedCopy* published(std::size_t agent) const = 0;
   // Serve the network between control steps without blocking.
   virtual void poll() = 0;
 };

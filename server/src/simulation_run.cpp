@@ -108,6 +108,11 @@ RunSummary run_simulation(Engine& engine, const RunOptions& options, const std::
   summary.messages = engine.message_stats();
   for (std::size_t i = 0; i < db.size(); ++i) summary.agent_names.push_back(db.agent(i).name);
   if (engine.real_agents()) summary.real_agents = engine.real_agents()->stats();
+  summary.ground_truth = engine.ground_truth();
+  for (std::size_t i = 0; i < db.size(); ++i)
+    if (const Metrics* m = engine.metrics(i); m && !m->empty()) summary.metrics.push_back({db.agent(i).name, m->values(), m->series()});
+  for (const auto& w : engine.world_plugins())
+    if (!w->metrics().empty()) summary.world_metrics.push_back({w->label(), w->metrics().values(), w->metrics().series()});
   return summary;
 }
 
@@ -141,6 +146,44 @@ std::string real_agents_text(const RunSummary& s) {
   }
   return text;
 }
+
+// The ground truth, and each metric the laws reported, summed up over the agents.
+struct MetricSummary {
+  std::string name;
+  double sum = 0, min = 0, max = 0;
+  std::size_t agents = 0;
+  double mean() const { return sum / static_cast<double>(agents); }
+};
+
+std::vector<MetricSummary> summarise(const std::vector<AgentMetrics>& metrics) {
+  std::vector<MetricSummary> out;
+  for (const AgentMetrics& a : metrics)
+    for (const auto& [name, value] : a.values) {
+      auto it = std::find_if(out.begin(), out.end(), [&](const MetricSummary& m) { return m.name == name; });
+      if (it == out.end()) it = out.insert(out.end(), {name, 0, value, value, 0});
+      it->sum += value;
+      it->min = std::min(it->min, value);
+      it->max = std::max(it->max, value);
+      ++it->agents;
+    }
+  return out;
+}
+
+std::string metrics_text(const RunSummary& s) {
+  const GroundTruthStats& g = s.ground_truth;
+  std::string text;
+  if (std::isfinite(g.min_distance))
+    text += fmt::format("\nground truth: closest approach {:.3f} m ({} and {}, t = {:.3f} s)", g.min_distance, g.min_distance_pair[0],
+                        g.min_distance_pair[1], g.min_distance_time);
+  if (g.collision_distance)
+    text += fmt::format("; {} collision{} (closer than {} m)", g.collisions, g.collisions == 1 ? "" : "s", *g.collision_distance);
+  for (const AgentMetrics& w : s.world_metrics)
+    for (const auto& [name, value] : w.values) text += fmt::format("\nmetric {}.{}: {:.6g}", w.agent, name, value);
+  for (const MetricSummary& m : summarise(s.metrics))
+    text += fmt::format("\nmetric {}: mean {:.6g}, min {:.6g}, max {:.6g}, sum {:.6g} over {} agent{}", m.name, m.mean(), m.min, m.max,
+                        m.sum, m.agents, m.agents == 1 ? "" : "s");
+  return text;
+}
 }  // namespace
 
 std::string summary_text(const RunSummary& s) {
@@ -148,7 +191,7 @@ std::string summary_text(const RunSummary& s) {
                                  s.agents, s.steps, s.sim_time, s.wall_time, s.rtf, s.threads, s.threads == 1 ? "" : "s",
                                  s.interrupted ? ", interrupted" : "");
   const MessageStats& m = s.messages;
-  if (m.sent == 0) return text + real_agents_text(s);
+  if (m.sent == 0) return text + real_agents_text(s) + metrics_text(s);
   text += fmt::format("\nmessages: {} sent, {} deliveries, {} dropped, {} in flight; delay median {:.3f} s, 99% {:.3f} s", m.sent,
                       m.delivered, m.dropped, m.in_flight, delay_quantile(s, 0.5), delay_quantile(s, 0.99));
   for (const StageStats& stage : m.stages)
@@ -157,7 +200,7 @@ std::string summary_text(const RunSummary& s) {
       for (const auto& [reason, count] : stage.reasons) reasons += fmt::format("{}{} {}", reasons.empty() ? "" : ", ", count, reason);
       text += fmt::format("\n  {} dropped {} ({})", stage.plugin, stage.dropped, reasons);
     }
-  return text + real_agents_text(s);
+  return text + real_agents_text(s) + metrics_text(s);
 }
 
 void write_stats_json(const std::filesystem::path& file, const RunSummary& s) {
@@ -219,6 +262,40 @@ void write_stats_json(const std::filesystem::path& file, const RunSummary& s) {
                                 {"undeliverable", a.undeliverable}});
     j["real_agents"] = real;
   }
+  nlohmann::ordered_json metrics;
+  const GroundTruthStats& g = s.ground_truth;
+  if (std::isfinite(g.min_distance)) {
+    metrics["min_distance"] = g.min_distance;
+    metrics["min_distance_time"] = g.min_distance_time;
+    metrics["min_distance_agents"] = {g.min_distance_pair[0], g.min_distance_pair[1]};
+  }
+  if (g.collision_distance) {
+    metrics["collision_distance"] = *g.collision_distance;
+    metrics["collisions"] = g.collisions;
+    metrics["first_collision_time"] = g.first_collision_time >= 0 ? nlohmann::ordered_json(g.first_collision_time) : nlohmann::ordered_json();
+  }
+  for (const AgentMetrics& w : s.world_metrics)
+    for (const auto& [name, value] : w.values) metrics[w.agent + "." + name] = value;
+  for (const MetricSummary& m : summarise(s.metrics))
+    metrics[m.name] = {{"mean", m.mean()}, {"min", m.min}, {"max", m.max}, {"sum", m.sum}, {"agents", m.agents}};
+  j["metrics"] = metrics;
+  const auto each = [](const std::vector<AgentMetrics>& all, const char* who) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const AgentMetrics& a : all) {
+      nlohmann::ordered_json entry{{who, a.agent}};
+      for (const auto& [name, value] : a.values) entry["values"][name] = value;
+      for (const Metrics::Series& series : a.series) {
+        nlohmann::ordered_json samples = nlohmann::ordered_json::array();
+        for (const auto& [t, v] : series.samples) samples.push_back({t, v});
+        entry["series"][series.name] = samples;
+      }
+      list.push_back(entry);
+    }
+    return list;
+  };
+  j["agent_metrics"] = each(s.metrics, "agent");
+  if (!s.world_metrics.empty()) j["world_metrics"] = each(s.world_metrics, "plugin");
+  if (m.world_sent > 0) j["world_messages"] = {{"sent", m.world_sent}, {"delivered", m.world_delivered}};
   std::ofstream out(file);
   out << j.dump(2) << "\n";
   if (!out) throw std::runtime_error("cannot write the stats file " + file.string());

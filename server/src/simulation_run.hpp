@@ -33,6 +33,13 @@ struct RunOptions {
   RunListener* listener = nullptr;
 };
 
+// What the control laws reported (ascari/metrics.hpp), per agent that reported anything.
+struct AgentMetrics {
+  std::string agent;
+  std::vector<std::pair<std::string, double>> values;
+  std::vector<Metrics::Series> series;
+};
+
 struct RunSummary {
   std::size_t agents = 0;
   std::uint64_t steps = 0;
@@ -46,6 +53,9 @@ struct RunSummary {
   MessageStats messages;
   std::vector<std::string> agent_names;
   std::optional<RealAgentsStats> real_agents;  // when the world has real agents and their port was open
+  GroundTruthStats ground_truth;
+  std::vector<AgentMetrics> metrics;        // the control laws'
+  std::vector<AgentMetrics> world_metrics;  // the world plugins', `agent` their plugin name
 };
 
 RunSummary run_simulation(Engine& engine, const RunOptions& options, const std::atomic<bool>& stop_requested,

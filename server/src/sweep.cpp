@@ -107,14 +107,39 @@ std::string last_line(const std::string& text) {
   return nl == std::string::npos ? t : t.substr(nl + 1);
 }
 
-pid_t start_server(const SweepOptions& o, const Run& run) {
+std::vector<std::string> server_command(const SweepOptions& o, const Run& run) {
   std::vector<std::string> args = {o.server.string(),      (run.dir / "config.yaml").string(), "--seed", std::to_string(run.seed),
                                    "--quiet",              "--stats", (run.dir / "stats.json").string()};
   args.insert(args.end(), o.server_flags.begin(), o.server_flags.end());
-  const std::string log = (run.dir / "log.txt").string();
-  // The run's config is written elsewhere: its plugins are still found next to the original.
+  return args;
+}
+
+// The run's config is written elsewhere: its plugins are still found next to the original.
+std::string plugin_path(const SweepOptions& o) {
   const char* old_path = std::getenv("ASCARI_PLUGIN_PATH");
-  const std::string plugin_path = fs::absolute(o.config).parent_path().string() + (old_path ? std::string(":") + old_path : "");
+  return fs::absolute(o.config).parent_path().string() + (old_path ? std::string(":") + old_path : "");
+}
+
+std::string shell_quoted(const std::string& text) {
+  std::string out = "'";
+  for (const char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// A line of sh that does what start_server() does, status file included, on any machine that
+// sees the same paths.
+std::string shell_command(const SweepOptions& o, const Run& run) {
+  std::string line = "ASCARI_PLUGIN_PATH=" + shell_quoted(plugin_path(o));
+  for (const std::string& a : server_command(o, run)) line += " " + shell_quoted(a);
+  const std::string status = shell_quoted((run.dir / "status").string());
+  line += " > " + shell_quoted((run.dir / "log.txt").string()) + " 2>&1; s=$?; if [ $s -eq 0 ]; then echo ok; else echo \"failed: exit status $s\"; fi > " + status;
+  return line;
+}
+
+pid_t start_server(const SweepOptions& o, const Run& run) {
+  std::vector<std::string> args = server_command(o, run);
+  const std::string log = (run.dir / "log.txt").string();
+  const std::string plugins = plugin_path(o);
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("cannot start a run: fork failed");
   if (pid == 0) {
@@ -124,7 +149,7 @@ pid_t start_server(const SweepOptions& o, const Run& run) {
       dup2(fd, 2);
       close(fd);
     }
-    setenv("ASCARI_PLUGIN_PATH", plugin_path.c_str(), 1);
+    setenv("ASCARI_PLUGIN_PATH", plugins.c_str(), 1);
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -144,13 +169,13 @@ std::string outcome(int status, const Run& run) {
 }
 
 // The numbers of a stats JSON, nested objects flattened as "object.key" (lists and the
-// per-agent tables left out: one row per run).
+// per-agent tables left out: one row per run; every metric kept, however many).
 void flatten(const nlohmann::json& j, const std::string& prefix, std::vector<std::pair<std::string, std::string>>& out) {
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string name = prefix + it.key();
     if (it->is_number() || it->is_boolean()) {
       out.emplace_back(name, it->dump());
-    } else if (it->is_object() && it->size() <= 32) {
+    } else if (it->is_object() && (it->size() <= 32 || name == "metrics")) {
       flatten(*it, name + ".", out);
     }
   }
@@ -234,7 +259,7 @@ SweepSummary run_sweep(const SweepOptions& o, const std::function<void(const std
       r.index = runs.size();
       r.seed = seed;
       for (std::size_t k = 0; k < o.keys.size(); ++k) r.values.push_back(o.keys[k].values[digit[k]]);
-      r.dir = o.out / "runs" / fmt::format("{:04}", r.index);
+      r.dir = fs::absolute(o.out) / "runs" / fmt::format("{:04}", r.index);  // absolute: the emitted commands run anywhere
       runs.push_back(std::move(r));
     }
     std::size_t k = o.keys.size();
@@ -261,11 +286,26 @@ SweepSummary run_sweep(const SweepOptions& o, const std::function<void(const std
       ++summary.skipped;
       continue;
     }
+    if (o.collect_only) {  // a failure recorded for this very run stands; anything else was not run
+      const bool same = read_text(r.dir / "config.yaml") == text && read_text(r.dir / "seed") == std::to_string(r.seed) + "\n";
+      r.status = same && fs::exists(r.dir / "status") ? last_line(read_text(r.dir / "status")) : "failed: not run";
+      if (r.status.rfind("failed: ", 0) != 0) r.status = "failed: " + r.status;
+      ++summary.failed;
+      continue;
+    }
     write_text(r.dir / "config.yaml", text);
     write_text(r.dir / "seed", std::to_string(r.seed) + "\n");
     fs::remove(r.dir / "status");
     fs::remove(r.dir / "stats.json");
     pending.push_back(&r);
+  }
+
+  if (!o.emit_commands.empty()) {
+    std::string lines;
+    for (const Run* r : pending) lines += shell_command(o, *r) + "\n";
+    write_text(o.emit_commands, lines);
+    summary.emitted = pending.size();
+    return summary;
   }
 
   const Clock::time_point start = Clock::now();

@@ -38,15 +38,20 @@ struct SweepOptions {
   std::chrono::seconds timeout{600};
   std::vector<std::string> server_flags;  // passed on to every run, e.g. --duration 30
   std::vector<SweepPlot> plots;
+  // Instead of running: one shell command per run not yet done, written to this file, for a
+  // cluster's scheduler (a Slurm job array, GNU parallel --sshlogin); see docs/experiments.md.
+  std::filesystem::path emit_commands;
+  bool collect_only = false;  // run nothing: the table and plots of the runs done so far
 };
 
 struct SweepSummary {
-  std::size_t runs = 0, done = 0, skipped = 0, failed = 0;
+  std::size_t runs = 0, done = 0, skipped = 0, failed = 0, emitted = 0;
   std::filesystem::path csv;
   std::vector<std::filesystem::path> plots;
 };
 
-// Writes OUT/runs/NNNN/{config.yaml,stats.json,status,log.txt}, OUT/results.csv and the plots.
+// Writes OUT/runs/NNNN/{config.yaml,seed,stats.json,status,log.txt}, OUT/results.csv and the
+// plots (with emit_commands: the runs' configs and the command file only).
 // Throws std::runtime_error for what stops the whole sweep (a config that does not load, a
 // key that is not in it, an output folder that cannot be written); a run that fails is a row.
 SweepSummary run_sweep(const SweepOptions& options, const std::function<void(const std::string&)>& progress);

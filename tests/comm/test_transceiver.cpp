@@ -48,6 +48,7 @@ public:
   const std::vector<std::string>& command_names() const override { return none_; }
   const Parameters& parameters() const override { return parameters_; }
   const Parameters& world() const override { return parameters_; }
+  const std::vector<std::string>& agents() const override { return directory_.names(); }
   double control_period() const override { return 0.01; }
   std::uint64_t seed() const override { return 0; }
   MessagePort& messages() override { return port_; }

@@ -24,7 +24,7 @@ TEST(Wire, HeaderLayoutIsFixedLittleEndian) {
   FrameEncoder encoder;
   const auto frame = encoder.encode(FrameType::step_state, 0x01020304, 0x1122334455667788ull, Refusal{"x"});
   const std::vector<std::uint8_t> head(frame.begin(), frame.begin() + header_size);
-  const std::vector<std::uint8_t> expected = {'A', 'S', 'C', '1', 1, 0, 4, 0, 4, 3, 2, 1,
+  const std::vector<std::uint8_t> expected = {'A', 'S', 'C', '1', 2, 0, 4, 0, 4, 3, 2, 1,
                                               static_cast<std::uint8_t>(frame.size() - header_size), 0, 0, 0,
                                               0x88, 0x77, 0x66, 0x55, 0x44, 0x33, 0x22, 0x11};
   EXPECT_EQ(head, expected);
@@ -78,7 +78,7 @@ TEST(Wire, RealAgentDatagramsRoundTrip) {
 
 TEST(Wire, EncodingReusesItsBuffer) {
   FrameEncoder encoder;
-  const StepCommands c{{{0, {1, 2}}, {1, {3, 4}}}};
+  const StepCommands c{{{0, {1, 2}, {}, {}}, {1, {3, 4}, {}, {}}}};
   const std::uint8_t* first = encoder.encode(FrameType::step_commands, 0, 1, c).data();
   for (int k = 0; k < 100; ++k) EXPECT_EQ(encoder.encode(FrameType::step_commands, 0, k, c).data(), first);
 }
@@ -96,8 +96,8 @@ TEST(Wire, RefusesAnotherVersionAnUnknownTypeAndOversizeFrames) {
   std::array<std::uint8_t, header_size> h;
   std::copy_n(frame.begin(), header_size, h.begin());
   auto versioned = h;
-  versioned[4] = 2;
-  EXPECT_EQ(error_of([&] { decode_header(versioned, default_max_payload); }), "protocol version 2, this side speaks version 1");
+  versioned[4] = 1;
+  EXPECT_EQ(error_of([&] { decode_header(versioned, default_max_payload); }), "protocol version 1, this side speaks version 2");
   auto typed = h;
   typed[6] = 99;
   EXPECT_EQ(error_of([&] { decode_header(typed, default_max_payload); }), "unknown frame type 99");

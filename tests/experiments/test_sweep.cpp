@@ -117,3 +117,46 @@ TEST(Sweep, AKeyThatIsNotInTheConfigStopsItBeforeAnyRun) {
   EXPECT_NE(k.err.find("WORLD has no key 'BEHAVIOURS' (it has: TIME_STEP, DURATION, BEHAVIORS, AGENTS, COMMUNICATION)"), std::string::npos)
       << k.err;
 }
+
+// For a cluster: the runs as shell commands, run elsewhere (here: by sh, one line each, as a
+// Slurm array task or GNU parallel would), then collected; the metrics columns come along.
+TEST(Sweep, EmittedCommandsRunAnywhereAndAreCollected) {
+  const std::string config = beacons_config(), out = temp_path("sweep-cluster"), commands = temp_path("commands.txt");
+  const std::vector<std::string> sweep = {sweep_bin, config, "--set", "COMMUNICATION.1.probability=0,0.5", "--seeds", "2", "--out", out};
+  std::vector<std::string> emit = sweep;
+  emit.insert(emit.end(), {"--emit-commands", commands});
+  const ProcessResult emitted = run(emit);
+  ASSERT_EQ(emitted.exit_code, 0) << emitted.err;
+  EXPECT_NE(emitted.err.find("4 of 4 runs to do (0 done before)"), std::string::npos) << emitted.err;
+  std::vector<std::string> lines;
+  {
+    std::istringstream in(read_file(commands));
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+  }
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_FALSE(fs::exists(out + "/results.csv")) << "nothing ran";
+
+  // Three of the four done "on the cluster"; collecting now shows the fourth as not run.
+  for (std::size_t k = 0; k < 3; ++k) ASSERT_EQ(run({"/bin/sh", "-c", lines[k]}).exit_code, 0) << lines[k];
+  std::vector<std::string> collect = sweep;
+  collect.push_back("--collect");
+  const ProcessResult partial = run(collect);
+  EXPECT_EQ(partial.exit_code, 1) << partial.err;
+  auto rows = read_csv(out + "/results.csv");
+  ASSERT_EQ(rows.size(), 5u);
+  const std::size_t status = column(rows[0], "status"), error = column(rows[0], "error"), heard = column(rows[0], "metrics.beacons_heard.sum");
+  EXPECT_EQ(rows[3][status], "ok");
+  EXPECT_FALSE(rows[3][heard].empty());
+  EXPECT_EQ(rows[4][status], "failed");
+  EXPECT_EQ(rows[4][error], "not run");
+
+  // The fourth too; then the sweep run again has nothing left to run.
+  ASSERT_EQ(run({"/bin/sh", "-c", lines[3]}).exit_code, 0);
+  const ProcessResult again = run(sweep);
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.err.find("4 runs (0 run now, 4 done before, 0 failed)"), std::string::npos) << again.err;
+  rows = read_csv(out + "/results.csv");
+  for (std::size_t k = 1; k < rows.size(); ++k) EXPECT_EQ(rows[k][status], "ok");
+  // No loss at p = 0: at its 10th broadcast (t = 0.9 s) each of the 10 has heard 9 x 9 messages.
+  EXPECT_EQ(std::stod(rows[1][heard]), 810);
+}

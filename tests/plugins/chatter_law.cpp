@@ -5,22 +5,23 @@
 //   order_ok - 1 while every sender's messages arrived in sending order
 // Parameters: topic (default "chat"), to (list of names; absent: broadcast), silent (bool),
 // payload (number of doubles in each message, default 3).
+// With commands echo_heard, echo_lag, echo_sender, echo_x it also listens to the echo_world
+// test plugin's "echo" topic: echoes so far, steps since the last one was sent, its sender
+// id, and the world's first agent's x it carried.
+#include "world_messages.hpp"
+
 #include <ascari/transceiver.hpp>
 
-#include <cereal/types/map.hpp>
-
+#include <algorithm>
+#include <array>
 #include <map>
 #include <memory>
+#include <optional>
 
 namespace {
 
-struct Chat {
-  std::uint64_t step = 0;
-  std::string from;
-  std::vector<double> payload;
-  std::map<std::string, std::vector<int>> nested;
-  template <class Archive> void serialize(Archive& a) { a(step, from, payload, nested); }
-};
+using ascari_test::Chat;
+using ascari_test::Echo;
 
 class ChatterLaw : public ascari::ControlLaw {
 public:
@@ -36,6 +37,11 @@ public:
     heard_ = agent.command("heard");
     lag_ = agent.command("lag");
     order_ = agent.command("order_ok");
+    const std::vector<std::string>& commands = agent.command_names();
+    if (std::find(commands.begin(), commands.end(), "echo_heard") != commands.end()) {
+      echoes_ = std::make_unique<ascari::Receiver<Echo>>(agent, "echo");
+      echo_ids_ = {agent.command("echo_heard"), agent.command("echo_lag"), agent.command("echo_sender"), agent.command("echo_x")};
+    }
   }
   void control(ascari::ControlStep& step) override {
     for (const ascari::Message<Chat>& m : channel_->receive()) {
@@ -48,6 +54,14 @@ public:
     }
     step.command(heard_, heard_count_);
     step.command(order_, order_ok_);
+    if (echoes_)
+      for (const ascari::Message<Echo>& e : echoes_->receive()) {
+        if (e.sender != "world/echo_world") throw std::runtime_error("an echo from " + e.sender);
+        step.command(echo_ids_[0], step.command(echo_ids_[0]) + 1);
+        step.command(echo_ids_[1], static_cast<double>(step.step() - e.data.step));
+        step.command(echo_ids_[2], e.sender_id);
+        step.command(echo_ids_[3], e.data.first_x);
+      }
     if (silent_) return;
     Chat c{step.step(), name_, std::vector<double>(static_cast<std::size_t>(payload_), 1.5), {{"k", {1, 2}}}};
     if (to_.empty()) {
@@ -66,6 +80,8 @@ private:
   double heard_count_ = 0, order_ok_ = 1;
   std::map<std::string, std::uint64_t> last_step_;
   ascari::CommandId heard_{}, lag_{}, order_{};
+  std::unique_ptr<ascari::Receiver<Echo>> echoes_;
+  std::array<ascari::CommandId, 4> echo_ids_{};
 };
 
 }  // namespace

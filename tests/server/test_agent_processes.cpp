@@ -6,6 +6,7 @@
 #include <ascari/plugin.hpp>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -342,10 +343,11 @@ TEST(AgentProcesses, StrangersOnThePortAreDisconnectedAndTheRunGoesOn) {
   }
   const ProcessResult r = server.process->wait(std::chrono::seconds(30));
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  for (const char* reason : {"protocol error: not the ASCARI protocol (bad magic bytes)",
-                             "protocol error: frame of 1073741824 bytes is over the limit of 16777216",
-                             "protocol error: protocol version 9, this side speaks version 1", "protocol error: payload does not decode",
-                             "plugin ABI 999", "protocol error: expected hello, got step_commands"})
+  const std::string other_version = "protocol error: protocol version 9, this side speaks version " + std::to_string(wire::protocol_version);
+  for (const std::string& reason : {std::string("protocol error: not the ASCARI protocol (bad magic bytes)"),
+                                    std::string("protocol error: frame of 1073741824 bytes is over the limit of 16777216"), other_version,
+                                    std::string("protocol error: payload does not decode"), std::string("plugin ABI 999"),
+                                    std::string("protocol error: expected hello, got step_commands")})
     EXPECT_NE(r.err.find(reason), std::string::npos) << reason << "\n" << r.err;
   EXPECT_EQ(agent->wait().exit_code, 0);
   EXPECT_EQ(read_file(record), read_file(reference)) << "the strangers changed nothing";
@@ -400,4 +402,42 @@ TEST(AgentProcesses, ALateAgentIsRefusedAndProcessComesFromTheConfig) {
   Server from_config(config, {"--connect-timeout", "1"});
   const ProcessResult r = from_config.process->wait(std::chrono::seconds(10));
   EXPECT_NE(r.err.find("did not connect within 1 s: r_0, r_1, r_2, r_3, r_4, r_5, r_6, r_7, r_8, r_9\n"), std::string::npos) << r.err;
+}
+
+// What the control laws report (ascari/metrics.hpp) reaches --stats from agent processes as
+// from threads of the server, and the ground truth is the server's own either way.
+TEST(AgentProcesses, MetricsReachTheStatsWhereverTheLawsRun) {
+  const std::string config = temp_path("metrics.yaml");
+  std::ofstream(config) << R"(
+WORLD:
+  TIME_STEP: 0.01
+  SEED: 4
+  COLLISION_DISTANCE: 0.5
+  BEHAVIORS:
+  - name: unicycle
+    states: [x, y, theta]
+    control_commands: [v, w]
+    DYNAMIC_MAP: {x: 'v*cos(theta)', y: 'v*sin(theta)', theta: 'w'}
+  AGENTS:
+  - agent: b
+    COUNT: 4
+    BEHAVIOR: unicycle
+    CONTROLLER: beacon
+    INITIAL: {x: 'i', y: 0, theta: 0}
+    v: 0.1
+    offset: 'i*0.01'
+)";
+  const std::string threads = temp_path("metrics-threads.json"), processes = temp_path("metrics-processes.json");
+  ASSERT_EQ(run({server_bin, config, "--duration", "1", "--quiet", "--stats", threads}).exit_code, 0);
+  const ProcessResult r = run({launch_bin, config, "--duration", "1", "--quiet", "--stats", processes, "--process-agents", "all"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json in_server = nlohmann::json::parse(read_file(threads)), in_processes = nlohmann::json::parse(read_file(processes));
+  const nlohmann::json& m = in_server["metrics"];
+  EXPECT_EQ(m["beacons_sent"]["sum"], 40) << m.dump();  // 4 agents, 10 broadcasts each
+  EXPECT_EQ(m["beacons_heard"]["agents"], 4);
+  EXPECT_NEAR(m["min_distance"].get<double>(), 1, 1e-9);
+  EXPECT_EQ(m["collisions"], 0);
+  EXPECT_EQ(in_server["agent_metrics"].size(), 4u);
+  EXPECT_EQ(in_server["metrics"], in_processes["metrics"]);
+  EXPECT_EQ(in_server["agent_metrics"], in_processes["agent_metrics"]);
 }

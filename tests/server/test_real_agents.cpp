@@ -319,7 +319,7 @@ TEST(RealAgents, BadDatagramsAreRefusedAndLoggedWhileTheRunGoesOn) {
   const std::vector<Bad> bad = {
       {{'h', 'e', 'l', 'l', 'o'}, "bad frame", "a datagram of 5 bytes, shorter than the 24-byte frame header"},
       {patched(0, {'X'}), "bad frame", "not the ASCARI protocol (bad magic bytes)"},
-      {patched(4, {2}), "bad frame", "protocol version 2, this side speaks version 1"},
+      {patched(4, {9}), "bad frame", "protocol version 9, this side speaks version 2"},
       {patched(6, {42}), "bad frame", "unknown frame type 42"},
       {patched(12, {0, 0, 16, 0}), "bad frame", "frame of 1048576 bytes is over the limit of 65483"},
       {truncated, "bad frame", "truncated: the header announces"},

@@ -11,7 +11,7 @@ function(ascari_add_qt_test name)
   target_compile_definitions(${name} PRIVATE
     ASCARI_TEST_DATA_DIR="${ASCARI_TEST_DATA_DIR}"
     ASCARI_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_dependencies(${name} ascari-server ascari-agent ascari-viewer go_to_goal beacon range drop patrol)
+  add_dependencies(${name} ascari-server ascari-agent ascari-launch ascari-viewer go_to_goal beacon range drop patrol)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60 ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endfunction()
 

@@ -23,11 +23,11 @@ std::string write_config(const std::string& name, const std::string& yaml) {
   return path;
 }
 
-LiveServer::LiveServer(const std::string& config, const std::vector<std::string>& args) {
+LiveServer::LiveServer(const std::string& config, const std::vector<std::string>& args, const std::string& program) {
   static int counter = 0;
   const std::string port_file = temp_path("observer-port-" + std::to_string(++counter));
   std::filesystem::remove(port_file);  // the folder may be left from an earlier process of the same pid
-  std::vector<std::string> argv = {ASCARI_BIN_DIR "/ascari-server", config, "--observer-port", "0", "--observer-port-file", port_file};
+  std::vector<std::string> argv = {ASCARI_BIN_DIR "/" + program, config, "--observer-port", "0", "--observer-port-file", port_file};
   argv.insert(argv.end(), args.begin(), args.end());
   process_ = std::make_unique<Process>(argv);
   for (int k = 0; k < 1000 && port_ == 0; ++k) {

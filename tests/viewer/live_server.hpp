@@ -19,8 +19,9 @@ std::string write_config(const std::string& name, const std::string& yaml);
 
 class LiveServer {
 public:
-  // ascari-server CONFIG --observer-port 0 --observer-port-file F ARGS..., once it listens.
-  LiveServer(const std::string& config, const std::vector<std::string>& args);
+  // PROGRAM CONFIG --observer-port 0 --observer-port-file F ARGS..., once it listens; PROGRAM
+  // is ascari-server, or ascari-launch for a world with agent processes.
+  LiveServer(const std::string& config, const std::vector<std::string>& args, const std::string& program = "ascari-server");
   int port() const { return port_; }
   pid_t pid() const { return process_->pid(); }
   ProcessResult wait(std::chrono::milliseconds deadline = std::chrono::seconds(30)) { return process_->wait(deadline); }

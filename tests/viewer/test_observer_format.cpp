@@ -51,7 +51,7 @@ World small_world() {
 
 TEST(ObserverFormat, HeaderLayoutIsFixedLittleEndian) {
   const std::vector<std::uint8_t> frame = encode(FrameType::snapshot, 0x1122334455667788ull, End{"x", false});
-  const std::vector<std::uint8_t> expected = {'A', 'S', 'O', '1', 1, 0, 4, 0, static_cast<std::uint8_t>(frame.size() - header_size), 0, 0, 0,
+  const std::vector<std::uint8_t> expected = {'A', 'S', 'O', '1', 2, 0, 4, 0, static_cast<std::uint8_t>(frame.size() - header_size), 0, 0, 0,
                                               0x88, 0x77, 0x66, 0x55, 0x44, 0x33, 0x22, 0x11};
   EXPECT_EQ(std::vector<std::uint8_t>(frame.begin(), frame.begin() + header_size), expected);
   const FrameHeader h = decode_header(head(frame), max_published_payload);
@@ -78,6 +78,8 @@ TEST(ObserverFormat, PayloadsRoundTrip) {
   s.names = {"beacon", "random loss"};
   s.events = {{Event::Kind::dropped, 0, 1, 0, 1, 1}};
   s.events_omitted = 3;
+  s.hearing_known = true;
+  s.hearing = {{1, {0}}};
   const Snapshot back = round_trip(FrameType::snapshot, s);
   EXPECT_EQ(back.states, s.states);
   EXPECT_TRUE(back.paused);
@@ -85,6 +87,9 @@ TEST(ObserverFormat, PayloadsRoundTrip) {
   EXPECT_EQ(back.events[0].kind, Event::Kind::dropped);
   EXPECT_EQ(back.events[0].stage, 1);
   EXPECT_EQ(back.events_omitted, 3u);
+  EXPECT_TRUE(back.hearing_known);
+  ASSERT_EQ(back.hearing.size(), 1u);
+  EXPECT_EQ(back.hearing[0].receivers, std::vector<std::uint32_t>{0});
   EXPECT_NO_THROW(back.validate(w));
 
   Drawings d;
@@ -101,9 +106,9 @@ TEST(ObserverFormat, BadHeadersAreRefusedWithTheReason) {
   frame[0] = 'X';
   EXPECT_EQ(error_of([&] { decode_header(head(frame), max_hello_payload); }), "not the ASCARI observer protocol (bad magic bytes)");
   frame[0] = 'A';
-  frame[4] = 2;
-  EXPECT_EQ(error_of([&] { decode_header(head(frame), max_hello_payload); }), "observer protocol version 2, this side speaks version 1");
   frame[4] = 1;
+  EXPECT_EQ(error_of([&] { decode_header(head(frame), max_hello_payload); }), "observer protocol version 1, this side speaks version 2");
+  frame[4] = 2;
   frame[6] = 99;
   EXPECT_EQ(error_of([&] { decode_header(head(frame), max_hello_payload); }), "unknown observer frame type 99");
   frame[6] = 1;

@@ -161,6 +161,47 @@ WORLD:
   }
 }
 
+TEST(LiveObservers, LinksAreWhatTheChannelsFilterSays) {
+  // Three beacons 4 m apart in a row, all within range of each other; a wall between the
+  // middle one and the last: line_of_sight cuts b_1-b_2 and b_0-b_2, which areas alone would link.
+  const std::string config = write_config("walled.yaml", R"(
+WORLD:
+  TIME_STEP: 0.01
+  DURATION: 2
+  BEHAVIORS:
+  - name: u
+    states: [x, y]
+    DYNAMIC_MAP: {x: '0', y: '0'}
+  AGENTS:
+  - agent: b
+    COUNT: 3
+    BEHAVIOR: u
+    CONTROLLER: beacon
+    COMMUNICATION_AREA: circle(10)
+    INITIAL: {x: '4*i', y: 0}
+    period: 0.1
+  OBSTACLES:
+  - wall: [[6, -1], [6, 1]]
+  COMMUNICATION:
+  - plugin: range
+  - plugin: line_of_sight
+)");
+  LiveServer server(config, {"--rtf", "2", "--quiet"});
+  viewer::Scene scene;
+  viewer::ObserverClient client(scene, "127.0.0.1", static_cast<quint16>(server.port()), "");
+  std::vector<viewer::Link> links;
+  QObject::connect(&client, &viewer::ObserverClient::scene_changed, [&] {
+    if (scene.snapshot().time > 0.5) links = scene.links();
+  });
+  client.start();
+  ASSERT_TRUE(process_until([&] { return !links.empty(); }, std::chrono::seconds(10)));
+  ASSERT_EQ(links.size(), 1u);
+  EXPECT_EQ(links[0].a, 0u);
+  EXPECT_EQ(links[0].b, 1u);
+  EXPECT_TRUE(links[0].a_hears_b && links[0].b_hears_a);
+  EXPECT_EQ(server.wait().exit_code, 0);
+}
+
 TEST(LiveObservers, BadFramesAndVanishingPeersLeaveTheServerRunning) {
   const std::string config = unicycles("attacked", 4, 3);
   const std::string stats = temp_path("attacked.json");

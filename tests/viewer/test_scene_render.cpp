@@ -156,6 +156,33 @@ TEST(ViewerRender, LinksFollowTheRangeStagesRule) {
   EXPECT_TRUE(ideal.links().empty());
 }
 
+TEST(ViewerRender, LinksFromTheServersFilterTableOverruleTheAreas) {
+  // a and b are in range of each other, but the server says only b hears a (a wall, a cut):
+  // one dashed link; c, 20 m away, hears a because the server says so.
+  Scene scene;
+  scene.set_world(three_agents());
+  observer::Snapshot s = at(placed);
+  s.hearing_known = true;
+  s.hearing = {{0, {1, 2}}};
+  scene.update(s, 1, 0);
+  const std::vector<Link> links = scene.links();
+  ASSERT_EQ(links.size(), 2u);
+  EXPECT_EQ(links[0].a, 0u);
+  EXPECT_EQ(links[0].b, 1u);
+  EXPECT_TRUE(links[0].b_hears_a);
+  EXPECT_FALSE(links[0].a_hears_b);
+  EXPECT_EQ(links[1].b, 2u);
+  s.hearing = {{0, {1}}, {1, {0}}};
+  scene.update(s, 2, 0);
+  ASSERT_EQ(scene.links().size(), 1u);
+  EXPECT_TRUE(scene.links()[0].a_hears_b && scene.links()[0].b_hears_a);
+  s.hearing = {};  // nobody sent lately, or everyone hears everyone
+  scene.update(s, 3, 0);
+  EXPECT_TRUE(scene.links().empty());
+  s.hearing = {{0, {7}}};
+  EXPECT_THROW(scene.update(s, 4, 0), observer::ProtocolError);
+}
+
 TEST(ViewerRender, MessagesFlashDeliveredAndDroppedThenFade) {
   Scene scene;
   scene.set_world(three_agents());

@@ -61,10 +61,16 @@ bool near(QColor got, QColor want) {
 }
 }  // namespace
 
-TEST(ViewerCli, ScreenshotOfALiveRunAfterNSteps) {
-  const std::string config = still_world("live-shot");
-  LiveServer server(config, {"--rtf", "4", "--quiet"});
-  const std::string png = temp_path("live.png");
+// The same with the patrol law in an agent process or in the server: its drawings reach the
+// viewer either way.
+class ViewerLive : public testing::TestWithParam<bool> {};
+
+TEST_P(ViewerLive, ScreenshotOfALiveRunAfterNSteps) {
+  const bool in_process = GetParam();
+  const std::string config = still_world(in_process ? "live-shot-process" : "live-shot");
+  LiveServer server = in_process ? LiveServer(config, {"--rtf", "4", "--quiet", "--process-agents", "guard"}, "ascari-launch")
+                                 : LiveServer(config, {"--rtf", "4", "--quiet"});
+  const std::string png = temp_path(in_process ? "live-process.png" : "live.png");
   std::filesystem::remove(png);
   const ProcessResult r = run({viewer_exe, "--server", "127.0.0.1:" + std::to_string(server.port()), "--screenshot", png, "--at-step", "50",
                                "--size", "400x400", "--hide", "hud,names"});
@@ -78,6 +84,9 @@ TEST(ViewerCli, ScreenshotOfALiveRunAfterNSteps) {
   // The patrol law's drawings: its route's far waypoint, in its colour.
   EXPECT_TRUE(near(image.pixelColor(pixel_of(8, -8)), QColor(0, 160, 0)));
 }
+
+INSTANTIATE_TEST_SUITE_P(LawInTheServerOrInAnAgentProcess, ViewerLive, testing::Bool(),
+                         [](const testing::TestParamInfo<bool>& p) { return p.param ? "AgentProcess" : "Server"; });
 
 TEST(ViewerCli, ScreenshotOfAReplayAtATime) {
   const std::string config = still_world("replayed");

@@ -112,7 +112,28 @@ std::optional<Pose> Scene::pose(std::size_t i) const {
 
 std::vector<Link> Scene::links() const {
   std::vector<Link> out;
-  if (link_rule_.empty() || !has_state_) return out;
+  if (!has_state_) return out;
+  if (snapshot_.hearing_known) {
+    for (const observer::Hearing& h : snapshot_.hearing) {
+      if (!pose(h.sender)) continue;
+      for (const std::uint32_t r : h.receivers)
+        if (r != h.sender && pose(r)) out.push_back(r < h.sender ? Link{r, h.sender, true, false} : Link{h.sender, r, false, true});
+    }
+    std::sort(out.begin(), out.end(), [](const Link& l, const Link& m) { return l.a < m.a || (l.a == m.a && l.b < m.b); });
+    // Both directions of a pair are two entries next to each other: merge them.
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      if (kept > 0 && out[kept - 1].a == out[k].a && out[kept - 1].b == out[k].b) {
+        out[kept - 1].a_hears_b |= out[k].a_hears_b;
+        out[kept - 1].b_hears_a |= out[k].b_hears_a;
+      } else {
+        out[kept++] = out[k];
+      }
+    }
+    out.resize(kept);
+    return out;
+  }
+  if (link_rule_.empty()) return out;
   // A sweep along x: only agents closer in x than the largest radius can hear each other.
   struct Placed {
     std::uint32_t id;

@@ -30,8 +30,10 @@ struct Extent {
   double xmin = 0, ymin = 0, xmax = 0, ymax = 0;
 };
 
-// Who can hear whom by the channel's `range` rule (docs/communication.md): `a_hears_b` when
-// a receives what b sends, and the other way round.
+// Who can hear whom (`a_hears_b` when a receives what b sends, and the other way round): from
+// the server's filter table when the snapshot has it — every updateFilter() stage counted, walls
+// and scheduled cuts too — else, in a replay, by the channel's `range` rule
+// (docs/communication.md) on the areas.
 struct Link {
   std::uint32_t a = 0, b = 0;
   bool a_hears_b = false, b_hears_a = false;

@@ -6,6 +6,7 @@
 
 #include <ascari/drawing.hpp>
 #include <ascari/message_port.hpp>
+#include <ascari/metrics.hpp>
 #include <ascari/plugin.hpp>
 #include <ascari/value.hpp>
 
@@ -37,7 +38,7 @@ inline std::size_t index_of(const std::vector<std::string>& names, std::string_v
 }  // namespace detail
 
 // What a control law learns once, in init(): who it is and how it is configured.
-class AgentSetup {
+class AgentSetup : public Communicator {
 public:
   virtual ~AgentSetup() = default;
   virtual const std::string& name() const = 0;
@@ -48,12 +49,12 @@ public:
   virtual const Parameters& parameters() const = 0;
   // The world variables (every WORLD key that is not one of the simulator's).
   virtual const Parameters& world() const = 0;
+  // Every agent of the world, this one included, in the config's order (real ones too).
+  virtual const std::vector<std::string>& agents() const = 0;
   // Seconds between two calls of control().
   virtual double control_period() const = 0;
   // A seed of this agent's own, derived from the world SEED, for the law's random draws.
   virtual std::uint64_t seed() const = 0;
-  // Where this agent's transceivers send and receive (see ascari/transceiver.hpp).
-  virtual MessagePort& messages() = 0;
 
   // Resolve names once here, then use the ids in control() for speed.
   StateId state(std::string_view name) const { return {detail::index_of(state_names(), name, "state", this->name())}; }
@@ -65,8 +66,13 @@ public:
   Drawings& drawings() { return drawings_; }
   const Drawings& drawings() const { return drawings_; }
 
+  // Figures about the run for --stats and ascari-sweep (see ascari/metrics.hpp).
+  Metrics& metrics() { return metrics_; }
+  const Metrics& metrics() const { return metrics_; }
+
 private:
   Drawings drawings_;
+  Metrics metrics_;
 };
 
 // What a control law sees at each control step: time, sensors, actuators.

@@ -46,4 +46,15 @@ public:
   virtual std::span<const IncomingMessage> take(std::uint32_t topic) = 0;
 };
 
+// Whatever transceivers are made from: an agent's setup (AgentSetup), a world plugin's
+// (WorldSetup).
+class Communicator {
+public:
+  // Where its transceivers send and receive (see ascari/transceiver.hpp).
+  virtual MessagePort& messages() = 0;
+
+protected:
+  ~Communicator() = default;
+};
+
 }  // namespace ascari

@@ -86,7 +86,7 @@ constexpr void check_serializable() {
 template <class T>
 class Sender {
 public:
-  Sender(AgentSetup& agent, std::string topic) : port_(&agent.messages()), topic_(std::move(topic)) {
+  Sender(Communicator& owner, std::string topic) : port_(&owner.messages()), topic_(std::move(topic)) {
     detail::check_serializable<T>();
     id_ = port_->open_topic(topic_, detail::type_tag<T>());
   }
@@ -124,7 +124,7 @@ private:
 template <class T>
 class Receiver {
 public:
-  Receiver(AgentSetup& agent, std::string topic) : port_(&agent.messages()), topic_(std::move(topic)) {
+  Receiver(Communicator& owner, std::string topic) : port_(&owner.messages()), topic_(std::move(topic)) {
     detail::check_serializable<T>();
     id_ = port_->open_topic(topic_, detail::type_tag<T>());
     // Room for a few messages now, next to the rest of the agent in memory, rather than at the
@@ -173,7 +173,7 @@ private:
 template <class T>
 class Transceiver : public Sender<T>, public Receiver<T> {
 public:
-  Transceiver(AgentSetup& agent, std::string topic) : Sender<T>(agent, topic), Receiver<T>(agent, topic) {}
+  Transceiver(Communicator& owner, std::string topic) : Sender<T>(owner, topic), Receiver<T>(owner, topic) {}
   using Sender<T>::topic;
 };
 

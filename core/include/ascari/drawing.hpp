@@ -57,30 +57,30 @@ public:
   void clear() { touch().clear(); }
   Drawing& point(Point p, Color c = {}, double size = 5) { return points({p}, c, size); }
   Drawing& points(std::vector<Point> ps, Color c = {}, double size = 5) {
-    return add({Shape::Kind::points, std::move(ps), c, size, 0, false, {}});
+    return shape({Shape::Kind::points, std::move(ps), c, size, 0, false, {}});
   }
   Drawing& line(Point a, Point b, Color c = {}, double width = 1) { return polyline({a, b}, c, width); }
   Drawing& polyline(std::vector<Point> ps, Color c = {}, double width = 1) {
-    return add({Shape::Kind::polyline, std::move(ps), c, width, 0, false, {}});
+    return shape({Shape::Kind::polyline, std::move(ps), c, width, 0, false, {}});
   }
   Drawing& polygon(std::vector<Point> ps, Color c = {}, bool filled = false, double width = 1) {
-    return add({Shape::Kind::polygon, std::move(ps), c, width, 0, filled, {}});
+    return shape({Shape::Kind::polygon, std::move(ps), c, width, 0, filled, {}});
   }
   Drawing& circle(Point centre, double radius, Color c = {}, bool filled = false, double width = 1) {
-    return add({Shape::Kind::circle, {centre}, c, width, radius, filled, {}});
+    return shape({Shape::Kind::circle, {centre}, c, width, radius, filled, {}});
   }
   Drawing& text(Point anchor, std::string s, Color c = {}, double size = 12) {
-    return add({Shape::Kind::text, {anchor}, c, size, 0, false, std::move(s)});
+    return shape({Shape::Kind::text, {anchor}, c, size, 0, false, std::move(s)});
+  }
+  Drawing& shape(Shape s) {
+    touch().push_back(std::move(s));
+    return *this;
   }
 
 private:
   std::vector<Shape>& touch() {
     ++revision_;
     return shapes_;
-  }
-  Drawing& add(Shape s) {
-    touch().push_back(std::move(s));
-    return *this;
   }
 
   std::string name_;

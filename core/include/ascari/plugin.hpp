@@ -1,5 +1,5 @@
 // How a plugin describes and exports itself. A plugin .so holds one class derived from
-// ascari::ControlLaw or ascari::Dynamics (and, later, a channel stage), with a static
+// ascari::ControlLaw, ascari::Dynamics, ascari::ChannelStage or ascari::WorldPlugin, with a static
 // describe(), exported with one line:
 //
 //   class GoToGoal : public ascari::ControlLaw {
@@ -38,7 +38,7 @@ struct PluginDescription {
   std::vector<ParameterDescription> parameters;
 };
 
-enum class PluginKind : std::uint32_t { control_law = 1, dynamics = 2, channel = 3 };
+enum class PluginKind : std::uint32_t { control_law = 1, dynamics = 2, channel = 3, world = 4 };
 
 // The one symbol a plugin exports. Plain C layout up to abi_version so that any host can read
 // the version of any plugin.

@@ -25,7 +25,8 @@
 // senders, and messages whose counter skipped a value (lost or reordered before them). When
 // the behaviour has control commands of these names, the counters are written there at every
 // control step, so that tests and records can see them: beacon_sent, beacon_heard,
-// beacon_heard_from, beacon_gaps.
+// beacon_heard_from, beacon_gaps. The counts as of each broadcast are also metrics of the run
+// (beacons_sent, beacons_heard, beacon_gaps in --stats).
 #include <ascari/periodic.hpp>
 #include <ascari/transceiver.hpp>
 
@@ -107,6 +108,7 @@ public:
     heard_from_out_ = find(commands, "beacon_heard_from");
     gaps_out_ = find(commands, "beacon_gaps");
 
+    agent_ = &agent;
     broadcast_ = ascari::Periodic(parameters_.period, parameters_.offset);
     channel_ = std::make_unique<ascari::Transceiver<BeaconMessage>>(agent, parameters_.topic);
     next_counter_.reserve(8);  // now, next to the rest of this agent in memory
@@ -131,6 +133,10 @@ public:
       message_.counter = sent_;
       channel_->send(message_);
       ++sent_;
+      // As of each broadcast: often enough for the run's statistics, rare enough to cost nothing.
+      agent_->metrics().set("beacons_sent", static_cast<double>(sent_));
+      agent_->metrics().set("beacons_heard", static_cast<double>(heard_));
+      agent_->metrics().set("beacon_gaps", static_cast<double>(gaps_));
     }
     if (sent_out_) step.command(ascari::CommandId{*sent_out_}, static_cast<double>(sent_));
     if (heard_out_) step.command(ascari::CommandId{*heard_out_}, static_cast<double>(heard_));
@@ -166,6 +172,7 @@ private:
   }
 
   BeaconParameters parameters_;
+  ascari::AgentSetup* agent_ = nullptr;
   std::optional<std::size_t> x_, y_, theta_, v_, w_;
   std::optional<std::size_t> sent_out_, heard_out_, heard_from_out_, gaps_out_;
   std::unique_ptr<ascari::Transceiver<BeaconMessage>> channel_;

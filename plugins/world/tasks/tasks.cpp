@@ -1,0 +1,8 @@
+// Placeholder: being written.
+#include <ascari/world_plugin.hpp>
+
+class Placeholder : public ascari::WorldPlugin {
+public:
+  static ascari::PluginDescription describe() { return {"tasks", "0.1", "being written", {}}; }
+};
+ASCARI_PLUGIN(Placeholder)

@@ -1,0 +1,55 @@
+// What really happened between the agents, from the true states in the database and not from
+// what any agent believes: the smallest distance between two agents over the run, and
+// collisions (pairs whose centres come closer than COLLISION_DISTANCE, counted once per
+// contact: a pair that stays in contact is one collision). Agents without states x and y are
+// left out.
+#pragma once
+
+#include "state_database.hpp"
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace ascari {
+
+struct GroundTruthStats {
+  double min_distance = std::numeric_limits<double>::infinity();  // infinite: fewer than two agents
+  double min_distance_time = 0;
+  std::string min_distance_pair[2];
+  std::optional<double> collision_distance;
+  std::uint64_t collisions = 0;
+  double first_collision_time = -1;  // -1: none
+};
+
+class GroundTruth {
+public:
+  GroundTruth(const StateDatabase& database, std::optional<double> collision_distance);
+  // After each step, on the states at its end.
+  void update(const StateDatabase& database);
+  const GroundTruthStats& stats() const { return stats_; }
+
+private:
+  // Pairs closer than the search distance are in the same strip of the plane (x cut every
+  // strip_width_) or in neighbouring ones: agents are kept sorted by strip, then y.
+  struct Entry {
+    std::int64_t strip;
+    double x, y;
+    std::uint32_t agent;  // index into tracked_
+  };
+  void assign_strips(const StateDatabase& database);
+  template <class Visit>
+  void for_each_close_pair(double distance, Visit&& visit) const;
+
+  std::vector<std::pair<std::size_t, std::size_t>> xy_;  // offsets of x and y in all_states(), per tracked agent
+  std::vector<std::uint32_t> tracked_;                      // agent indices with x and y
+  std::vector<Entry> entries_;                              // by (strip, y), kept sorted step to step
+  double strip_width_ = 0;                                  // 0: not chosen yet
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> contacts_, contacts_before_;  // sorted pairs (a < b)
+  GroundTruthStats stats_;
+};
+
+}  // namespace ascari

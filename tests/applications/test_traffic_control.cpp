@@ -1,0 +1,457 @@
+// The bundled traffic_control control law: its locking protocol alone against a network that
+// loses, delays, reorders, repeats and relays anything; then whole runs on grid maps, where
+// the resource each robot occupies is read from its true position at every step and no two
+// may share one, for many seeds, losses and ranges; a baseline that ignores the locks, to
+// show that the counter sees conflicts; deadlocks measured; and bad maps and agents refused
+// at their place in the config.
+#include "engine.hpp"
+
+#include "../../plugins/controllers/traffic_control/resource_locks.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace ascari;
+using traffic::Claims;
+using traffic::Resource;
+using traffic::ResourceLocks;
+
+namespace {
+
+// ---- the protocol alone ------------------------------------------------------------------
+
+struct FuzzOutcome {
+  std::size_t violations = 0;  // (turn, resource) with two holders
+  std::size_t acquisitions = 0;
+};
+
+// `agents` agents each hold one resource of their own at the start, then request random
+// sets of resources, hold them a while, give them up one by one, and now and then withdraw a
+// request. Every claim ever issued stays on the "network": each step an agent hears
+// a few claims drawn from all of them, old or new, of anyone, repeated or not.
+FuzzOutcome fuzz(unsigned seed, std::uint32_t agents, Resource resources, int steps) {
+  std::mt19937_64 random(seed);
+  const auto below = [&](std::uint64_t n) { return static_cast<std::size_t>(random() % n); };
+  std::vector<ResourceLocks> locks;
+  for (std::uint32_t k = 0; k < agents; ++k) locks.emplace_back(k, agents, std::vector<Resource>{k});
+  std::vector<int> hold_until(agents, 0);
+  std::vector<Claims> network;
+  FuzzOutcome out;
+  for (int step = 0; step < steps; ++step) {
+    for (std::uint32_t k = 0; k < agents; ++k) {
+      ResourceLocks& me = locks[k];
+      for (int n = static_cast<int>(below(4)); n > 0 && !network.empty(); --n) {
+        // Mostly recent claims (or nothing would ever be granted), but any old one too.
+        const std::size_t recent = std::min<std::size_t>(network.size(), 3 * agents);
+        me.hear(below(3) ? network[network.size() - 1 - below(recent)] : network[below(network.size())]);
+      }
+      if (me.pending()) {
+        if (me.try_acquire()) {
+          ++out.acquisitions;
+          hold_until[k] = step + static_cast<int>(below(20));
+        } else if (below(50) == 0) {
+          me.withdraw();
+        }
+      } else if (!me.held().empty() && step >= hold_until[k]) {
+        me.release(me.held()[below(me.held().size())]);
+      } else if (below(3) == 0) {
+        // Holding or not: the law asks for its next hop while it holds the last.
+        std::vector<Resource> wanted{static_cast<Resource>(below(resources))};
+        if (below(2)) wanted.push_back(static_cast<Resource>(below(resources)));
+        me.request(wanted);
+      }
+      network.push_back(me.issue());
+      std::vector<int> holders(resources, 0);
+      for (const ResourceLocks& l : locks)
+        for (Resource r : l.held()) ++holders[r];
+      out.violations += static_cast<std::size_t>(std::count_if(holders.begin(), holders.end(), [](int h) { return h > 1; }));
+    }
+  }
+  return out;
+}
+
+// ---- whole runs ----------------------------------------------------------------------------
+
+// A square grid of n x n nodes `spacing` apart, named n<row><column>.
+struct Grid {
+  int n = 3;
+  double spacing = 4;
+  std::string name(int k) const { return "n" + std::to_string(k / n) + std::to_string(k % n); }
+  double x(int k) const { return spacing * (k % n); }
+  double y(int k) const { return spacing * (k / n); }
+  std::string yaml() const {
+    std::string nodes, arcs;
+    for (int k = 0; k < n * n; ++k) {
+      nodes += (k ? ", " : "") + name(k) + ": [" + Value::format_number(x(k)) + ", " + Value::format_number(y(k)) + "]";
+      if (k % n + 1 < n) arcs += (arcs.empty() ? "[" : ", [") + name(k) + ", " + name(k + 1) + "]";
+      if (k / n + 1 < n) arcs += (arcs.empty() ? "[" : ", [") + name(k) + ", " + name(k + n) + "]";
+    }
+    return "  MAP:\n    radius: 0.5\n    nodes: {" + nodes + "}\n    arcs: [" + arcs + "]\n";
+  }
+};
+
+struct Scenario {
+  unsigned seed = 1;
+  Grid grid;
+  int robots = 4;
+  double drop = 0;
+  std::optional<double> range;  // none: infinite
+  std::string protocol = "locks";
+  std::string more_channels;  // after range and drop
+  double duration = 40;
+};
+
+// Robots on distinct random nodes, each looping over three random goals, from the seed.
+std::string world_yaml(const Scenario& s) {
+  std::mt19937_64 random(s.seed);
+  const int nodes = s.grid.n * s.grid.n;
+  std::vector<int> order(static_cast<std::size_t>(nodes));
+  for (int k = 0; k < nodes; ++k) order[static_cast<std::size_t>(k)] = k;
+  for (int k = nodes - 1; k > 0; --k) std::swap(order[static_cast<std::size_t>(k)], order[random() % static_cast<std::uint64_t>(k + 1)]);
+  std::string agents;
+  for (int r = 0; r < s.robots; ++r) {
+    const int start = order[static_cast<std::size_t>(r)];
+    std::vector<int> goals;
+    while (goals.size() < 3) {
+      const int g = static_cast<int>(random() % static_cast<std::uint64_t>(nodes));
+      // No goal may follow itself, the first not the start, the first not the last (loop).
+      const bool repeated = goals.empty() ? g == start : g == goals.back() || (goals.size() == 2 && g == goals.front());
+      if (!repeated) goals.push_back(g);
+    }
+    agents += "  - agent: r" + std::to_string(r) + "\n    BEHAVIOR: unicycle\n    CONTROLLER: traffic_control\n";
+    if (s.range) agents += "    COMMUNICATION_AREA: circle(" + Value::format_number(*s.range) + ")\n";
+    agents += "    INITIAL: {x: " + Value::format_number(s.grid.x(start)) + ", y: " + Value::format_number(s.grid.y(start)) +
+              ", theta: " + Value::format_number(std::numbers::pi / 2 * static_cast<double>(random() % 4)) + "}\n";
+    agents += "    start: " + s.grid.name(start) + "\n    goals: [" + s.grid.name(goals[0]) + ", " + s.grid.name(goals[1]) + ", " +
+              s.grid.name(goals[2]) + "]\n    loop: true\n    protocol: " + s.protocol + "\n";
+  }
+  return R"(WORLD:
+  TIME_STEP: 0.05
+  CONTROL_PERIOD: 0.1
+  SEED: )" + std::to_string(s.seed) +
+         "\n" + s.grid.yaml() + R"(  BEHAVIORS:
+  - name: unicycle
+    states: [x, y, theta]
+    control_commands: [v, w]
+    DYNAMIC_MAP: {x: 'v*cos(theta)', y: 'v*sin(theta)', theta: 'w'}
+  AGENTS:
+)" + agents + "  COMMUNICATION:\n  - plugin: range\n  - plugin: drop\n    probability: " +
+         Value::format_number(s.drop) + "\n" + s.more_channels;
+}
+
+// The map as the test reads it from the config, independently of the law.
+struct Geometry {
+  std::vector<std::array<double, 2>> nodes;
+  std::vector<std::array<std::size_t, 2>> arcs;
+  double radius = 0;
+
+  explicit Geometry(const WorldConfig& world) {
+    const Value& map = *world.world.find("MAP");
+    std::vector<std::string> names;
+    for (const Value::Entry& e : map.at("nodes").as_map()) {
+      names.push_back(e.key);
+      nodes.push_back(e.value.as<std::array<double, 2>>());
+    }
+    const auto index = [&](const Value& v) {
+      return static_cast<std::size_t>(std::find(names.begin(), names.end(), v.as_string()) - names.begin());
+    };
+    for (const Value& arc : map.at("arcs").as_list()) arcs.push_back({index(arc.as_list()[0]), index(arc.as_list()[1])});
+    radius = map.find("radius") ? map.at("radius").as_number() : 0.5;
+  }
+
+  // The resource a robot at (x, y) occupies: a node within the radius, else the arc within
+  // a lane's half width of it (numbered after the nodes); none off the map.
+  std::optional<std::size_t> occupied(double x, double y) const {
+    constexpr double half_lane = 0.3;
+    for (std::size_t k = 0; k < nodes.size(); ++k)
+      if (std::hypot(x - nodes[k][0], y - nodes[k][1]) < radius) return k;
+    for (std::size_t k = 0; k < arcs.size(); ++k) {
+      const auto &a = nodes[arcs[k][0]], &b = nodes[arcs[k][1]];
+      const double dx = b[0] - a[0], dy = b[1] - a[1];
+      const double along = std::clamp(((x - a[0]) * dx + (y - a[1]) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
+      if (std::hypot(x - a[0] - along * dx, y - a[1] - along * dy) < half_lane) return nodes.size() + k;
+    }
+    return std::nullopt;
+  }
+};
+
+struct Outcome {
+  std::size_t conflicts = 0;  // (step, pair of robots) on one resource
+  std::size_t off_map = 0;    // (step, robot) on no node nor lane
+  double closest = std::numeric_limits<double>::infinity();
+  double goals = 0, deadlocks = 0;
+  std::vector<double> final_states;
+};
+
+double metric(const Engine& engine, std::size_t agent, const std::string& name) {
+  for (const auto& [n, v] : engine.metrics(agent)->values())
+    if (n == name) return v;
+  return 0;
+}
+
+Outcome run(const WorldConfig& world, double duration) {
+  PluginLoader plugins({ASCARI_PLUGIN_DIR});
+  Engine engine(world, plugins, 1);  // first: it refuses a bad map
+  const Geometry map(world);
+  const StateDatabase& db = engine.database();
+  Outcome out;
+  std::vector<std::optional<std::size_t>> on(db.size());
+  while (db.time() < duration - 1e-9) {
+    engine.step();
+    for (std::size_t a = 0; a < db.size(); ++a) {
+      on[a] = map.occupied(db.state(a)[0], db.state(a)[1]);
+      if (!on[a]) ++out.off_map;
+      for (std::size_t b = 0; b < a; ++b) {
+        if (on[a] && on[a] == on[b]) ++out.conflicts;
+        out.closest = std::min(out.closest, std::hypot(db.state(a)[0] - db.state(b)[0], db.state(a)[1] - db.state(b)[1]));
+      }
+    }
+  }
+  for (std::size_t a = 0; a < db.size(); ++a) {
+    out.goals += metric(engine, a, "goals_reached");
+    out.deadlocks += metric(engine, a, "deadlocks");
+    out.final_states.insert(out.final_states.end(), db.state(a).begin(), db.state(a).end());
+  }
+  return out;
+}
+
+Outcome run(const Scenario& s) { return run(parse_world(world_yaml(s), "traffic.yaml", {}), s.duration); }
+
+// The message of the error a config makes the run stop with ("" if it runs `seconds`).
+std::string failure(const std::string& yaml, double seconds = 2) {
+  try {
+    run(parse_world(yaml, "traffic.yaml", {}), seconds);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+constexpr double safety_distance = 0.5;
+
+}  // namespace
+
+TEST(TrafficLocks, NoResourceEverHasTwoHoldersWhateverTheNetworkDoes) {
+  std::size_t acquisitions = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    const FuzzOutcome f = fuzz(seed, 4, 6, 3000);
+    EXPECT_EQ(f.violations, 0u) << "seed " << seed;
+    acquisitions += f.acquisitions;
+  }
+  EXPECT_GT(acquisitions, 2000u) << "and requests are granted";
+}
+
+TEST(TrafficLocks, OlderAndRepeatedClaimsAreIgnoredButMoveTheClock) {
+  ResourceLocks me(0, 2, {0});
+  ResourceLocks other(1, 2, {1});
+  const Claims first = other.issue();
+  other.release(1);
+  const Claims second = other.issue();
+  EXPECT_TRUE(me.hear(second));
+  EXPECT_FALSE(me.hear(first)) << "older";
+  EXPECT_FALSE(me.hear(second)) << "repeated";
+  EXPECT_TRUE(me.known()[1]->held.empty());
+  me.request({1});
+  EXPECT_FALSE(me.try_acquire()) << "the other has not seen the request yet";
+  other.hear(me.issue());
+  EXPECT_TRUE(me.hear(other.issue()));
+  EXPECT_TRUE(me.try_acquire());
+  EXPECT_TRUE(me.holds(1));
+}
+
+TEST(TrafficLocks, TheYoungestRequestOfACycleOfWaitsGivesWay) {
+  // Face to face: each holds the node the other asks for.
+  ResourceLocks a(0, 2, {10}), b(1, 2, {11});
+  a.request({11, 20});
+  b.hear(a.issue());
+  b.request({10, 20});  // later, so younger
+  a.hear(b.issue());
+  b.hear(a.issue());
+  EXPECT_FALSE(a.should_give_way());
+  EXPECT_TRUE(b.should_give_way());
+  b.withdraw();
+  a.hear(b.issue());
+  EXPECT_FALSE(a.should_give_way()) << "no cycle left";
+}
+
+TEST(TrafficControl, WithoutTheLocksRobotsCollideAndTheCounterSeesIt) {
+  Scenario s;
+  s.protocol = "none";
+  std::size_t conflicts = 0;
+  double closest = 1e9;
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    s.seed = seed;
+    const Outcome o = run(s);
+    conflicts += o.conflicts;
+    closest = std::min(closest, o.closest);
+  }
+  std::cout << "without the locks, 3 seeds: " << conflicts << " (step, pair) conflicts, closest " << closest << " m\n";
+  EXPECT_GT(conflicts, 0u);
+  EXPECT_LT(closest, safety_distance);
+}
+
+// Every seed, loss and range of the matrix on one grid: no conflict ever, robots on their
+// lanes, never closer than the safety distance; the goals reached, per cell, are printed.
+void expect_safe_everywhere(Grid grid, int robots, unsigned seeds, double duration) {
+  const std::vector<std::optional<double>> ranges = {5.0, 8.0, std::nullopt};
+  const std::vector<double> drops = {0, 0.2, 0.5};
+  std::cout << "goals reached per run, mean over " << seeds << " seeds, " << robots << " robots on a " << grid.n << " x " << grid.n
+            << " grid for " << duration << " s (goals / deadlocks):\n  range \\ drop";
+  for (double d : drops) std::cout << "\t" << d;
+  std::cout << "\n";
+  double closest = std::numeric_limits<double>::infinity();
+  for (const std::optional<double>& range : ranges) {
+    std::cout << "  " << (range ? Value::format_number(*range) + " m" : std::string("infinite"));
+    for (double drop : drops) {
+      double goals = 0, deadlocks = 0;
+      for (unsigned seed = 1; seed <= seeds; ++seed) {
+        Scenario s;
+        s.seed = seed;
+        s.grid = grid;
+        s.robots = robots;
+        s.drop = drop;
+        s.range = range;
+        s.duration = duration;
+        const Outcome o = run(s);
+        const std::string where = "seed " + std::to_string(seed) + ", drop " + Value::format_number(drop) + ", range " +
+                                  (range ? Value::format_number(*range) : "infinite");
+        EXPECT_EQ(o.conflicts, 0u) << where;
+        EXPECT_EQ(o.off_map, 0u) << where;
+        EXPECT_GT(o.closest, safety_distance) << where;
+        if (!range && drop == 0) {
+          EXPECT_GT(o.goals, 0) << where << ": with ideal communication robots get somewhere";
+        }
+        goals += o.goals;
+        deadlocks += o.deadlocks;
+        closest = std::min(closest, o.closest);
+      }
+      std::cout << "\t" << goals / seeds << " / " << deadlocks / seeds;
+    }
+    std::cout << "\n";
+  }
+  std::cout << "  closest two robots ever came: " << closest << " m\n";
+}
+
+TEST(TrafficControl, NoConflictOnASmallGridOverSeedsLossesAndRanges) { expect_safe_everywhere(Grid{3, 4}, 4, 20, 40); }
+
+TEST(TrafficControl, NoConflictOnALargerGridOverSeedsLossesAndRanges) { expect_safe_everywhere(Grid{4, 4}, 6, 10, 60); }
+
+TEST(TrafficControl, NoConflictWhenMessagesAreDelayedAndReordered) {
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    Scenario s;
+    s.seed = seed;
+    s.drop = 0.2;
+    s.grid.n = 4;
+    s.robots = 6;
+    s.more_channels = "  - plugin: delay\n    mean: 0.3\n    jitter: 0.3\n";  // 0 to 0.6 s: claims overtake each other
+    const Outcome o = run(s);
+    EXPECT_EQ(o.conflicts, 0u) << "seed " << seed;
+    EXPECT_GT(o.closest, safety_distance) << "seed " << seed;
+    EXPECT_GT(o.goals, 0) << "seed " << seed;
+  }
+}
+
+TEST(TrafficControl, ASwapOnALaneDeadlocksAndIsReportedNotHidden) {
+  // n0 - n1 - n2 in a row: r0 must get to n2 and r1 to n0, through each other.
+  const std::string yaml = R"(WORLD:
+  TIME_STEP: 0.05
+  CONTROL_PERIOD: 0.1
+  MAP: {radius: 0.5, nodes: {n0: [0, 0], n1: [4, 0], n2: [8, 0]}, arcs: [[n0, n1], [n1, n2]]}
+  BEHAVIORS:
+  - {name: unicycle, states: [x, y, theta], control_commands: [v, w], DYNAMIC_MAP: {x: 'v*cos(theta)', y: 'v*sin(theta)', theta: 'w'}}
+  AGENTS:
+  - {agent: r0, BEHAVIOR: unicycle, CONTROLLER: traffic_control, INITIAL: {x: 0, y: 0, theta: 0}, start: n0, goals: [n2],
+     deadlock_after: 10}
+  - {agent: r1, BEHAVIOR: unicycle, CONTROLLER: traffic_control, INITIAL: {x: 8, y: 0, theta: 0}, start: n2, goals: [n0],
+     deadlock_after: 10}
+)";
+  const Outcome o = run(parse_world(yaml, "lane.yaml", {}), 30);
+  EXPECT_EQ(o.conflicts, 0u);
+  EXPECT_EQ(o.goals, 0);
+  EXPECT_GE(o.deadlocks, 1);
+}
+
+TEST(TrafficControl, TheBundledConfigRunsWithoutConflicts) {
+  const Outcome o = run(load_world_file(std::string(ASCARI_TEST_DATA_DIR) + "/../configs/traffic-control.yaml"), 60);
+  EXPECT_EQ(o.conflicts, 0u);
+  EXPECT_GT(o.closest, safety_distance);
+  EXPECT_GT(o.goals, 0);
+}
+
+TEST(TrafficControl, TheSameSeedGivesTheSameRun) {
+  Scenario s;
+  s.seed = 7;
+  s.drop = 0.3;
+  s.duration = 20;
+  EXPECT_EQ(run(s).final_states, run(s).final_states);
+}
+
+namespace {
+
+std::string two_robots(const std::string& map, const std::string& r0, const std::string& r1) {
+  return R"(WORLD:
+  TIME_STEP: 0.05
+  CONTROL_PERIOD: 0.1
+  MAP: )" + map + R"(
+  BEHAVIORS:
+  - {name: unicycle, states: [x, y, theta], control_commands: [v, w], DYNAMIC_MAP: {x: 'v*cos(theta)', y: 'v*sin(theta)', theta: 'w'}}
+  AGENTS:
+  - {agent: r0, BEHAVIOR: unicycle, CONTROLLER: traffic_control, )" + r0 + R"(}
+  - {agent: r1, BEHAVIOR: unicycle, CONTROLLER: traffic_control, )" + r1 + "}\n";
+}
+
+const std::string square = "{nodes: {a: [0, 0], b: [4, 0], c: [4, 4], d: [0, 4]}, arcs: [[a, b], [b, c], [c, d]]}";
+const std::string at_a = "INITIAL: {x: 0, y: 0, theta: 0}, start: a, goals: [c]";
+const std::string at_c = "INITIAL: {x: 4, y: 4, theta: 0}, start: c, goals: [a]";
+
+}  // namespace
+
+TEST(TrafficControl, CountedAgentsNameTheirNodesByIndex) {
+  // r_0 from a (index 0) to c (2), r_1 from c to a, on a ring of four.
+  std::string yaml = two_robots("{nodes: {a: [0, 0], b: [4, 0], c: [4, 4], d: [0, 4]}, arcs: [[a, b], [b, c], [c, d], [d, a]]}", "", "");
+  yaml.erase(yaml.find("  - {agent: r0"));
+  yaml += "  - {agent: r, COUNT: 2, BEHAVIOR: unicycle, CONTROLLER: traffic_control, INITIAL: {x: '4*i', y: '4*i', theta: 0},"
+          " start: '2*i', goals: ['2 - 2*i'], deadlock_after: 60}\n";
+  const Outcome o = run(parse_world(yaml, "count.yaml", {}), 60);
+  EXPECT_EQ(o.conflicts, 0u);
+  EXPECT_EQ(o.goals, 2);
+}
+
+TEST(TrafficControl, BadMapsAndAgentsAreRefusedAtTheirPlace) {
+  const auto expect_failure = [](const std::string& yaml, const std::string& expected) {
+    const std::string message = failure(yaml);
+    EXPECT_NE(message.find(expected), std::string::npos) << "expected: " << expected << "\ngot:      " << message;
+  };
+  EXPECT_EQ(failure(two_robots(square, at_a, at_c)), "") << "the good one runs";
+  expect_failure(two_robots("{nodes: {a: [0, 0], b: [4, 0]}, arcs: [[a, x]]}", at_a, at_c),
+                 "init: traffic.yaml:4:51: MAP arcs: unknown node 'x' (MAP nodes: a, b)");
+  expect_failure(two_robots("{nodes: {a: [0, 0], b: [0.6, 0]}, arcs: []}", at_a, at_c),
+                 "init: traffic.yaml:4:31: MAP nodes: 'b' is 0.6 m from 'a': nodes must be at least 2 * radius (1 m) apart");
+  expect_failure(two_robots("{nodes: {a: [0, 0], b: [4, 0], c: [8, 0]}, arcs: [[a, c]]}", at_a, at_c),
+                 "init: traffic.yaml:4:58: MAP arcs: arc a-c passes over node 'b': split it into a-b and b-c");
+  expect_failure(two_robots("{nodes: {a: [0, 0], b: [4, 4], c: [4, 0], d: [0, 4]}, arcs: [[a, b], [c, d]]}", at_a, at_c),
+                 "init: traffic.yaml:4:77: MAP arcs: arc c-d crosses arc a-b");
+  expect_failure(two_robots("{nodes: {a: [0, 0], b: [4, 0], c: [4, 4], e: [9, 9]}, arcs: [[a, b], [b, c]]}",
+                            "INITIAL: {x: 0, y: 0, theta: 0}, start: a, goals: [c, e]", at_c),
+                 "init: traffic.yaml:8:120: goals: node 'e' cannot be reached from start 'a': no MAP arcs join them");
+  expect_failure(two_robots(square, "INITIAL: {x: 0, y: 0, theta: 0}, start: q, goals: [c]", at_c),
+                 "init: traffic.yaml:8:106: start: unknown node 'q' (MAP nodes: a, b, c, d)");
+  expect_failure(two_robots(square, at_a, at_a),
+                 "control: traffic.yaml:8:106: start: agents 'r0' and 'r1' both hold node 'a': two robots cannot start on the same node");
+  expect_failure(two_robots(square, "INITIAL: {x: 1, y: 0, theta: 0}, start: a, goals: [c]", at_c),
+                 "control: traffic.yaml:8:106: start: the robot is at (1, 0), 1 m from its start node 'a' at (0, 0), "
+                 "farther than the MAP radius");
+  std::string no_map = two_robots(square, at_a, at_c);
+  no_map.erase(no_map.find("  MAP"), no_map.find("  BEHAVIORS") - no_map.find("  MAP"));
+  expect_failure(no_map, "init: traffic_control needs the world variable MAP");
+}
