@@ -2,7 +2,9 @@
 # cheap carts and fast, dear runners) share out ten tasks that appear over two minutes, each
 # worth less the later it is done and gone at its deadline; the robots agree through task
 # prices they average and step by the choices they hear, over a range-limited channel that
-# loses 10 % of the messages, and go to the charger when their battery runs low.
+# loses 10 % of the messages, and go to the charger when their battery runs low. The
+# simulator's `tasks` world plugin judges the tasks from the true states and publishes their
+# state to every robot, past the channel (world_tasks: true).
 # docs/examples/task-assignment.md
 #   ascari-server configs/task-assignment.yaml --stats task-assignment.json
 WORLD:
@@ -43,6 +45,7 @@ WORLD:
     INITIAL: {x: '1 + 2*i', y: 1, theta: 'pi/2', charge: '0.35 + 0.3*i'}
     speed: 0.7
     cost: 0.8
+    world_tasks: true
   - agent: runner
     COUNT: 2
     BEHAVIOR: robot
@@ -51,7 +54,10 @@ WORLD:
     INITIAL: {x: 1, y: '3 + 2*i', theta: 0, charge: '0.3 + 0.5*i'}
     speed: 1.4
     cost: 1.5
+    world_tasks: true
   COMMUNICATION:
   - plugin: range
   - plugin: drop
     probability: 0.1
+  WORLD_PLUGINS:
+  - plugin: tasks

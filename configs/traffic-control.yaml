@@ -2,7 +2,8 @@
 # (nodes 4 m apart, each arc a lane for one robot), the four in the corners to the opposite
 # corner, through the busy middle. A resource-locking protocol over broadcast claims keeps
 # any two off the same node or arc at the same time, over a range-limited channel that loses
-# 10 % of the pairs. docs/examples/traffic-control.md
+# 10 % of the pairs; the traffic_map world plugin counts, from the true states, the robots
+# that ever share a node or arc anyway. docs/examples/traffic-control.md
 #   ascari-server configs/traffic-control.yaml --stats traffic.json
 #   ascari-sweep configs/traffic-control.yaml --set COMMUNICATION.1.probability=0,0.1,0.3 --out traffic-sweep
 WORLD:
@@ -81,3 +82,7 @@ WORLD:
   - plugin: range
   - plugin: drop
     probability: 0.1
+  # The ground truth from the true states (metrics traffic_map.conflicts, conflict_time,
+  # off_map, nodes_visited) and the map and its occupancy for the viewers.
+  WORLD_PLUGINS:
+  - plugin: traffic_map

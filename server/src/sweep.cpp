@@ -37,12 +37,19 @@ SweepKey parse_sweep_key(const std::string& text) {
 }
 
 SweepPlot parse_sweep_plot(const std::string& text) {
-  const std::size_t colon = text.find(':');
-  if (colon == std::string::npos || colon == 0 || colon + 1 == text.size())
-    throw std::invalid_argument("--plot: expected METRIC:KEY (e.g. messages_dropped:COMMUNICATION.1.probability), got '" + text + "'");
-  std::string key = text.substr(colon + 1);
-  if (key.starts_with("WORLD.")) key = key.substr(6);
-  return {text.substr(0, colon), key};
+  std::vector<std::string> parts;
+  for (std::size_t from = 0;;) {
+    const std::size_t colon = text.find(':', from);
+    parts.push_back(text.substr(from, colon - from));
+    if (colon == std::string::npos) break;
+    from = colon + 1;
+  }
+  if (parts.size() < 2 || parts.size() > 3 || std::any_of(parts.begin(), parts.end(), [](const std::string& p) { return p.empty(); }))
+    throw std::invalid_argument("--plot: expected METRIC:KEY or METRIC:KEY:BY (e.g. messages_dropped:COMMUNICATION.1.probability:RANGE), got '" +
+                                text + "'");
+  for (std::size_t k = 1; k < parts.size(); ++k)
+    if (parts[k].starts_with("WORLD.")) parts[k] = parts[k].substr(6);
+  return {parts[0], parts[1], parts.size() == 3 ? parts[2] : std::string()};
 }
 
 namespace {
@@ -193,40 +200,61 @@ fs::path plot(const SweepOptions& o, const SweepPlot& p, const std::vector<std::
     return static_cast<std::size_t>(it - columns.begin());
   };
   const std::size_t x = column(p.key), y = column(p.metric), status = column("status");
-  std::vector<std::string> order;  // the key's values, as swept
-  for (const SweepKey& k : o.keys)
-    if (k.path == p.key) order = k.values;
-  std::map<std::string, std::vector<double>> samples;
+  const auto swept = [&](const std::string& key) {
+    for (const SweepKey& k : o.keys)
+      if (k.path == key) return k.values;
+    throw std::runtime_error("--plot " + p.metric + ":" + p.key + (p.by.empty() ? "" : ":" + p.by) + ": '" + key + "' is not a swept key");
+  };
+  const std::vector<std::string> order = swept(p.key);  // the key's values, as swept
+  // One series, or one per value of `by`.
+  const std::vector<std::string> series = p.by.empty() ? std::vector<std::string>{""} : swept(p.by);
+  const std::size_t group = p.by.empty() ? 0 : column(p.by);
+  std::map<std::pair<std::string, std::string>, std::vector<double>> samples;  // (series, x) -> values
   for (const auto& row : rows)
-    if (row[status] == "ok" && !row[y].empty()) samples[row[x]].push_back(std::stod(row[y]));
-  const std::string stem = "plot-" + p.metric + "-vs-" + p.key;
+    if (row[status] == "ok" && !row[y].empty()) samples[{p.by.empty() ? "" : row[group], row[x]}].push_back(std::stod(row[y]));
+  const std::string stem = "plot-" + p.metric + "-vs-" + p.key + (p.by.empty() ? "" : "-by-" + p.by);
   std::string data;
-  for (const std::string& value : order) {
-    const std::vector<double>& v = samples[value];
-    if (v.empty()) continue;
-    double mean = 0, var = 0;
-    for (double s : v) mean += s / static_cast<double>(v.size());
-    for (double s : v) var += (s - mean) * (s - mean) / std::max<double>(1, static_cast<double>(v.size()) - 1);
-    const double ci = v.size() > 1 ? 1.96 * std::sqrt(var / static_cast<double>(v.size())) : 0.0;
-    data += fmt::format("\"{}\" {} {} {}\n", value, mean, ci, v.size());
+  for (const std::string& s : series) {
+    data += fmt::format("# {}\n", p.by.empty() ? p.metric : p.by + " = " + s);
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const std::vector<double>& v = samples[{s, order[k]}];
+      if (v.empty()) continue;
+      double mean = 0, var = 0;
+      for (double sample : v) mean += sample / static_cast<double>(v.size());
+      for (double sample : v) var += (sample - mean) * (sample - mean) / std::max<double>(1, static_cast<double>(v.size()) - 1);
+      const double ci = v.size() > 1 ? 1.96 * std::sqrt(var / static_cast<double>(v.size())) : 0.0;
+      data += fmt::format("{} \"{}\" {} {} {}\n", k, order[k], mean, ci, v.size());
+    }
+    data += "\n\n";  // gnuplot: the next index
   }
   write_text(o.out / (stem + ".dat"), data);
+  std::string titles;
+  for (const std::string& s : series) titles += (titles.empty() ? "" : " ") + fmt::format("\"{}\"", p.by + " = " + s);
+  // Series side by side at each x, a little apart, so that their bars do not hide each other.
+  const std::string plot_line =
+      p.by.empty() ? fmt::format(R"("{0}" using 1:3:4:xtic(2) with yerrorbars pt 7 lc rgb "#1f77b4", "" using 1:3 with lines lc rgb "#1f77b4")",
+                                 (o.out / (stem + ".dat")).string())
+                   : fmt::format(R"("{0}" index 0 using 1:(NaN):xtic(2) notitle, )"
+                                 R"(for [i=0:{1}] "{0}" index i using ($1 + (i - {1}/2.0) * 0.04):3:4 with yerrorbars pt 7 lc i+1 notitle, )"
+                                 R"(for [i=0:{1}] "{0}" index i using ($1 + (i - {1}/2.0) * 0.04):3 with lines lc i+1 title word(titles, i+1))",
+                                 (o.out / (stem + ".dat")).string(), series.size() - 1);
   const std::string script = fmt::format(R"gp(set datafile separator whitespace
 set title "{0} against {1} (mean, 95% confidence)" noenhanced
 set xlabel "{1}" noenhanced
 set ylabel "{0}" noenhanced
 set grid
-set key off
+set key {4} noenhanced
 set offsets 0.3, 0.3, 0, 0
-set style fill solid 0.4
+titles = '{5}'
 plots = "png svg"
 do for [t in plots] {{
   if (t eq "png") {{ set terminal pngcairo size 800,500 }} else {{ set terminal svg size 800,500 }}
   set output "{2}." . t
-  plot "{3}" using 0:2:3:xtic(1) with yerrorbars pt 7 lc rgb "#1f77b4", "" using 0:2 with lines lc rgb "#1f77b4"
+  plot {3}
 }}
 )gp",
-                                         p.metric, p.key, (o.out / stem).string(), (o.out / (stem + ".dat")).string());
+                                         p.metric, p.key, (o.out / stem).string(), plot_line, p.by.empty() ? "off" : "below horizontal",
+                                         titles);
   const fs::path gp = o.out / (stem + ".gp");
   write_text(gp, script);
   const std::string command = "gnuplot " + gp.string() + " > " + (o.out / (stem + ".log")).string() + " 2>&1";

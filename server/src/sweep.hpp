@@ -25,8 +25,9 @@ SweepKey parse_sweep_key(const std::string& text);
 struct SweepPlot {
   std::string metric;
   std::string key;
+  std::string by;  // empty, or a swept key: one line per value of it
 };
-SweepPlot parse_sweep_plot(const std::string& text);  // "METRIC:KEY"; throws std::invalid_argument
+SweepPlot parse_sweep_plot(const std::string& text);  // "METRIC:KEY[:BY]"; throws std::invalid_argument
 
 struct SweepOptions {
   std::filesystem::path config;

@@ -1,18 +1,23 @@
-// The bundled traffic_control control law: its locking protocol alone against a network that
-// loses, delays, reorders, repeats and relays anything; then whole runs on grid maps, where
-// the resource each robot occupies is read from its true position at every step and no two
-// may share one, for many seeds, losses and ranges; a baseline that ignores the locks, to
-// show that the counter sees conflicts; deadlocks measured; and bad maps and agents refused
-// at their place in the config.
+// The bundled traffic_control control law and the traffic_map world plugin: the law's locking
+// protocol alone against a network that loses, delays, reorders, repeats and relays anything;
+// the plugin's ground truth (the resource each robot occupies, from its true position at every
+// control step) against hand-computed numbers and against a brute-force count of the test's
+// own; then whole runs on grid maps, where the plugin must count no conflict, for many seeds,
+// losses and ranges, while a baseline that ignores the locks has conflicts; deadlocks
+// measured; the bundled config the same in agent processes; and bad maps, agents and plugin
+// parameters refused at their place in the config.
 #include "engine.hpp"
+#include "process.hpp"
 
 #include "../../plugins/controllers/traffic_control/resource_locks.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <numbers>
@@ -111,6 +116,9 @@ struct Scenario {
   double duration = 40;
 };
 
+// The world plugin that counts conflicts, appended to a WORLD.
+const std::string traffic_map = "  WORLD_PLUGINS:\n  - plugin: traffic_map\n";
+
 // Robots on distinct random nodes, each looping over three random goals, from the seed.
 std::string world_yaml(const Scenario& s) {
   std::mt19937_64 random(s.seed);
@@ -146,10 +154,10 @@ std::string world_yaml(const Scenario& s) {
     DYNAMIC_MAP: {x: 'v*cos(theta)', y: 'v*sin(theta)', theta: 'w'}
   AGENTS:
 )" + agents + "  COMMUNICATION:\n  - plugin: range\n  - plugin: drop\n    probability: " +
-         Value::format_number(s.drop) + "\n" + s.more_channels;
+         Value::format_number(s.drop) + "\n" + s.more_channels + traffic_map;
 }
 
-// The map as the test reads it from the config, independently of the law.
+// The map as the test reads it from the config, independently of the law and the plugin.
 struct Geometry {
   std::vector<std::array<double, 2>> nodes;
   std::vector<std::array<std::size_t, 2>> arcs;
@@ -169,63 +177,126 @@ struct Geometry {
     radius = map.find("radius") ? map.at("radius").as_number() : 0.5;
   }
 
-  // The resource a robot at (x, y) occupies: a node within the radius, else the arc within
-  // a lane's half width of it (numbered after the nodes); none off the map.
+  // The resource a robot at (x, y) occupies: a node within the radius, else the nearest arc
+  // within a lane's half width (traffic_map's default, 0.6 * radius) of it, numbered after the
+  // nodes; none off the map. Every node and every arc is tried.
   std::optional<std::size_t> occupied(double x, double y) const {
-    constexpr double half_lane = 0.3;
+    const double half_lane = 0.6 * radius;
     for (std::size_t k = 0; k < nodes.size(); ++k)
       if (std::hypot(x - nodes[k][0], y - nodes[k][1]) < radius) return k;
+    std::optional<std::size_t> nearest;
+    double best = half_lane;
     for (std::size_t k = 0; k < arcs.size(); ++k) {
       const auto &a = nodes[arcs[k][0]], &b = nodes[arcs[k][1]];
       const double dx = b[0] - a[0], dy = b[1] - a[1];
       const double along = std::clamp(((x - a[0]) * dx + (y - a[1]) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
-      if (std::hypot(x - a[0] - along * dx, y - a[1] - along * dy) < half_lane) return nodes.size() + k;
+      const double d = std::hypot(x - a[0] - along * dx, y - a[1] - along * dy);
+      if (d < best) {
+        best = d;
+        nearest = nodes.size() + k;
+      }
     }
-    return std::nullopt;
+    return nearest;
+  }
+};
+
+// The test's own count of what traffic_map reports, by brute force: sampled at the same
+// instants (the states a control step starts from), every robot against every resource, every
+// pair of robots against every other, a contact (resource, pair) looked up in the last sample's.
+struct Referee {
+  Geometry map;
+  std::size_t conflicts = 0, pair_samples = 0, off_map_samples = 0, nodes_visited = 0;
+  std::vector<std::array<std::size_t, 3>> contacts;  // (resource, a, b) at the last sample
+  std::vector<std::optional<std::size_t>> last_node;
+  bool sampled = false;
+
+  explicit Referee(const WorldConfig& world) : map(world), last_node(world.agents.size()) {}
+
+  void sample(const StateDatabase& db) {
+    std::vector<std::optional<std::size_t>> on(db.size());
+    for (std::size_t a = 0; a < db.size(); ++a) {
+      on[a] = map.occupied(db.state(a)[0], db.state(a)[1]);
+      if (!on[a]) ++off_map_samples;
+      if (on[a] && *on[a] < map.nodes.size()) {
+        if (sampled && last_node[a] != on[a]) ++nodes_visited;
+        last_node[a] = on[a];
+      }
+    }
+    sampled = true;
+    std::vector<std::array<std::size_t, 3>> now;
+    for (std::size_t b = 0; b < db.size(); ++b)
+      for (std::size_t a = 0; a < b; ++a)
+        if (on[a] && on[a] == on[b]) now.push_back({*on[a], a, b});
+    for (const auto& c : now)
+      if (std::find(contacts.begin(), contacts.end(), c) == contacts.end()) ++conflicts;
+    pair_samples += now.size();
+    contacts = now;
   }
 };
 
 struct Outcome {
-  std::size_t conflicts = 0;  // (step, pair of robots) on one resource
-  std::size_t off_map = 0;    // (step, robot) on no node nor lane
-  double closest = std::numeric_limits<double>::infinity();
-  double goals = 0, deadlocks = 0;
+  // From the traffic_map world plugin's metrics.
+  double conflicts = 0, conflict_time = 0, off_map = 0, nodes_visited = 0;
+  double closest = std::numeric_limits<double>::infinity();  // the server's ground truth
+  double goals = 0, deadlocks = 0;                            // the law's metrics, summed
   std::vector<double> final_states;
+  std::optional<Referee> referee;  // when asked for
 };
 
-double metric(const Engine& engine, std::size_t agent, const std::string& name) {
-  for (const auto& [n, v] : engine.metrics(agent)->values())
+double metric(const Metrics& metrics, const std::string& name) {
+  for (const auto& [n, v] : metrics.values())
     if (n == name) return v;
+  ADD_FAILURE() << "no metric " << name;
   return 0;
 }
 
-Outcome run(const WorldConfig& world, double duration) {
+double law_metric(const Engine& engine, std::size_t agent, const std::string& name) {
+  const Metrics* m = engine.metrics(agent);
+  return m ? metric(*m, name) : 0;
+}
+
+const WorldPluginHost& traffic_map_plugin(const Engine& engine) {
+  for (const auto& w : engine.world_plugins())
+    if (w->label() == "traffic_map") return *w;
+  throw std::runtime_error("the world has no traffic_map in WORLD_PLUGINS");
+}
+
+// Runs `duration` seconds; with `referee`, the test counts conflicts too.
+Outcome run(const WorldConfig& world, double duration, bool referee = false) {
   PluginLoader plugins({ASCARI_PLUGIN_DIR});
   Engine engine(world, plugins, 1);  // first: it refuses a bad map
-  const Geometry map(world);
   const StateDatabase& db = engine.database();
   Outcome out;
-  std::vector<std::optional<std::size_t>> on(db.size());
+  if (referee) out.referee.emplace(world);
   while (db.time() < duration - 1e-9) {
+    if (out.referee && db.step() % world.control_every == 0) out.referee->sample(db);
     engine.step();
-    for (std::size_t a = 0; a < db.size(); ++a) {
-      on[a] = map.occupied(db.state(a)[0], db.state(a)[1]);
-      if (!on[a]) ++out.off_map;
-      for (std::size_t b = 0; b < a; ++b) {
-        if (on[a] && on[a] == on[b]) ++out.conflicts;
-        out.closest = std::min(out.closest, std::hypot(db.state(a)[0] - db.state(b)[0], db.state(a)[1] - db.state(b)[1]));
-      }
-    }
   }
+  const Metrics& m = traffic_map_plugin(engine).metrics();
+  out.conflicts = metric(m, "conflicts");
+  out.conflict_time = metric(m, "conflict_time");
+  out.off_map = metric(m, "off_map");
+  out.nodes_visited = metric(m, "nodes_visited");
+  out.closest = engine.ground_truth().min_distance;
   for (std::size_t a = 0; a < db.size(); ++a) {
-    out.goals += metric(engine, a, "goals_reached");
-    out.deadlocks += metric(engine, a, "deadlocks");
+    out.goals += law_metric(engine, a, "goals_reached");
+    out.deadlocks += law_metric(engine, a, "deadlocks");
     out.final_states.insert(out.final_states.end(), db.state(a).begin(), db.state(a).end());
   }
   return out;
 }
 
-Outcome run(const Scenario& s) { return run(parse_world(world_yaml(s), "traffic.yaml", {}), s.duration); }
+Outcome run(const Scenario& s, bool referee = false) { return run(parse_world(world_yaml(s), "traffic.yaml", {}), s.duration, referee); }
+
+// The plugin's metrics are what the test counted itself.
+void expect_referee_agrees(const Outcome& o, double control_period) {
+  ASSERT_TRUE(o.referee);
+  const Referee& r = *o.referee;
+  EXPECT_EQ(o.conflicts, static_cast<double>(r.conflicts));
+  EXPECT_NEAR(o.conflict_time, static_cast<double>(r.pair_samples) * control_period, 1e-9);
+  EXPECT_NEAR(o.off_map, static_cast<double>(r.off_map_samples) * control_period, 1e-9);
+  EXPECT_EQ(o.nodes_visited, static_cast<double>(r.nodes_visited));
+}
 
 // The message of the error a config makes the run stop with ("" if it runs `seconds`).
 std::string failure(const std::string& yaml, double seconds = 2) {

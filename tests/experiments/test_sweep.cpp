@@ -160,3 +160,20 @@ TEST(Sweep, EmittedCommandsRunAnywhereAndAreCollected) {
   // No loss at p = 0: at its 10th broadcast (t = 0.9 s) each of the 10 has heard 9 x 9 messages.
   EXPECT_EQ(std::stod(rows[1][heard]), 810);
 }
+
+// One line per value of a second swept key: the paper's figures (a metric against the drop
+// rate, one line per range).
+TEST(Sweep, APlotWithOneLinePerValueOfAnotherKey) {
+  const std::string config = beacons_config(), out = temp_path("sweep-by");
+  const ProcessResult r = run({sweep_bin, config, "--set", "COMMUNICATION.1.probability=0,0.5", "--set", "AGENTS.0.COUNT=2,4", "--seeds", "2",
+                               "--out", out, "--plot", "messages_delivered:COMMUNICATION.1.probability:AGENTS.0.COUNT"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string data = read_file(out + "/plot-messages_delivered-vs-COMMUNICATION.1.probability-by-AGENTS.0.COUNT.dat");
+  // Two blocks (2 agents, 4 agents), each with both probabilities; at p = 0 two agents each hear the other 10 times.
+  EXPECT_NE(data.find("# AGENTS.0.COUNT = 2\n0 \"0\" 20 0 2\n1 \"0.5\" "), std::string::npos) << data;
+  EXPECT_NE(data.find("# AGENTS.0.COUNT = 4\n0 \"0\" "), std::string::npos) << data;
+  EXPECT_TRUE(fs::exists(out + "/plot-messages_delivered-vs-COMMUNICATION.1.probability-by-AGENTS.0.COUNT.png"));
+  const ProcessResult bad = run({sweep_bin, config, "--set", "COMMUNICATION.1.probability=0", "--out", out, "--plot", "messages_delivered:COMMUNICATION.1.probability:N"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("'N' is not a swept key"), std::string::npos) << bad.err;
+}

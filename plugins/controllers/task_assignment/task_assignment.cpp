@@ -26,6 +26,13 @@
 // that another robot serves it (who began first keeps it). An uncommitted robot steps out of
 // the task circles it stands in. docs/examples/task-assignment.md has the details.
 //
+// With `world_tasks: true` the robot also reads the board the simulator's `tasks` world
+// plugin publishes (plugins/world/tasks), past the channel: a task it says is done is done
+// for this robot at once, however far the doer is (and counted in this robot's metrics when
+// the simulator says this robot did it); a task it says another robot serves (one committed
+// to it) is that robot's, the simulator's choice replacing the robots' own rule of who began
+// first. Without the plugin, or on real robots, the law runs on its robots' messages alone.
+//
 // Battery: when the behaviour has a state `charge` (its dynamics drain and fill it) and a
 // command `charging`, a robot whose charge falls below recharge_below leaves its task, drives
 // to the nearest of the WORLD's CHARGERS and sets charging = 1 there until its charge reaches
@@ -44,12 +51,17 @@
 //   recharge_below  0.2  with a battery: the charge below which the robot goes to recharge
 //   recharge_to     1    with a battery: the charge at which it leaves the charger
 //   dock_radius     0.5  with a battery: m from a charger within which it charges
+//   world_tasks     false  read the board of the `tasks` world plugin (simulation only)
+//   world_topic     "tasks"  the topic of that board
 //   k_v, k_w, w_max, tolerance   the steering (as go_to_goal; v_max is `speed`)
 // States x, y, theta and commands v, w are required. Metrics: tasks_done, value_collected,
 // distance_travelled, recharges, assignment_changes, assigned_task (the task index committed
 // to, -1 for none) and the series price_disagreement (each second, the largest difference
-// between this robot's price of an open task and a neighbour's).
-#include "task_board.hpp"
+// between this robot's price of an open task and a neighbour's). Drawings: assignment (a line
+// to its task or charger) and, without world_tasks (the world plugin draws them then), tasks
+// as this robot knows them and chargers.
+#include <tasks/task_board.hpp>
+#include <tasks/task_messages.hpp>
 
 #include <ascari/neighbours.hpp>
 #include <ascari/periodic.hpp>
@@ -70,35 +82,6 @@
 namespace task_assignment {
 namespace {
 
-// What a robot is doing, as it last said: relayed by every robot that heard it, so that each
-// one counts the choices of all, not only of those in its range.
-struct Status {
-  double at = -1;             // when the robot said it; -1: never heard of
-  std::int32_t choice = -1;   // its best task at its prices (its local subgradient), -1 for none
-  std::int32_t claim = -1;    // the task it is committed to, -1 for none
-  double serving_since = -1;  // when it began to serve its claim; -1 while it does not
-  template <class Archive>
-  void serialize(Archive& a) {
-    a(at, choice, claim, serving_since);
-  }
-};
-
-struct Bid {
-  std::vector<double> prices;      // one per task of TASKS, 0 for those not open
-  std::vector<Status> robots;      // one per agent of the world, the sender's own included
-  std::vector<std::uint8_t> done;  // one per task of TASKS
-  template <class Archive>
-  void serialize(Archive& a) {
-    a(prices, robots, done);
-  }
-};
-
-// How a task is drawn, from what this robot knows of it.
-enum class Look : std::uint8_t { pending, open, claimed, served, done, expired };
-
-// Below any time step: times that are sums of steps meet the durations they should.
-constexpr double time_tolerance = 1e-9;
-
 double required_number(const ascari::Parameters& p, std::string_view key, double lo, double hi) {
   p.get<double>(key);  // a missing key fails here, naming the agent
   return p.number_in(key, 0, lo, hi);
@@ -118,7 +101,9 @@ public:
          {"topic", "task_assignment", "topic of the broadcasts"},
          {"recharge_below", "0.2", "with a state charge: the charge below which the robot goes to recharge"},
          {"recharge_to", "1", "with a state charge: the charge at which it leaves the charger"},
-         {"dock_radius", "0.5", "with a state charge: distance (m) to a charger within which it charges"}},
+         {"dock_radius", "0.5", "with a state charge: distance (m) to a charger within which it charges"},
+         {"world_tasks", "false", "read the task board the simulator's tasks world plugin publishes: done, and who serves, from the true states"},
+         {"world_topic", "tasks", "with world_tasks: the topic of that board"}},
         "distance (m) to the target at which to stop");
     // The top speed is `speed`: it is in the costs too.
     std::erase_if(parameters, [](const ascari::ParameterDescription& d) { return d.name == "v_max"; });
@@ -182,12 +167,21 @@ public:
     id_ = static_cast<std::uint32_t>(std::find(agents.begin(), agents.end(), agent.name()) - agents.begin());
     channel_ = std::make_unique<ascari::Transceiver<Bid>>(agent, p.get<std::string>("topic", "task_assignment"));
     neighbours_.reserve(8);
+    world_tasks_ = p.get<bool>("world_tasks", false);
+    if (world_tasks_) {
+      world_board_ = std::make_unique<ascari::Receiver<TaskStates>>(agent, p.get<std::string>("world_topic", "tasks"));
+    } else if (const ascari::Value* v = p.find("world_topic")) {
+      v->fail("world_topic: only with world_tasks: true");
+    }
 
-    ascari::Drawing& chargers = agent.drawings().layer("chargers");
-    chargers.clear();
-    for (const auto& c : chargers_) {
-      chargers.circle({c[0], c[1]}, dock_radius_, ascari::Color{120, 200, 120, 160}, true);
-      chargers.text({c[0], c[1]}, "charger", ascari::Color{30, 100, 30});
+    // The world plugin draws the tasks and the chargers, when there is one.
+    if (!world_tasks_) {
+      ascari::Drawing& chargers = agent.drawings().layer("chargers");
+      chargers.clear();
+      for (const auto& c : chargers_) {
+        chargers.circle({c[0], c[1]}, dock_radius_, ascari::Color{120, 200, 120, 160}, true);
+        chargers.text({c[0], c[1]}, "charger", ascari::Color{30, 100, 30});
+      }
     }
     reset();
   }
@@ -197,6 +191,8 @@ public:
     const std::vector<ascari::Message<Bid>>& heard = channel_->receive();
     for (const ascari::Message<Bid>& m : heard) hear(m.data);
     neighbours_.hear(heard);
+    if (world_board_)
+      for (const ascari::Message<TaskStates>& m : world_board_->receive()) hear_world(m.data);
     neighbours_.forget_older_than(t, memory_);
 
     if (has_last_) travelled_ += std::hypot(x - last_x_, y - last_y_);
@@ -233,13 +229,15 @@ public:
     disagreement_ = 0;
     neighbours_.clear();
     robots_.assign(agent_->agents().size(), Status{});
+    world_ = TaskStates{};
+    world_seen_ = false;
     drawn_.clear();
     ascari::Metrics& m = agent_->metrics();
     m.clear();
     // Every robot reports every figure, zeros too, so that means and sums count them all.
     for (const char* name : {"tasks_done", "value_collected", "distance_travelled", "recharges", "assignment_changes"}) m.add(name, 0);
     m.set("assigned_task", -1);
-    agent_->drawings().layer("tasks").clear();
+    if (!world_tasks_) agent_->drawings().layer("tasks").clear();
     agent_->drawings().layer("assignment").clear();
   }
 
@@ -332,6 +330,30 @@ private:
       if (j != id_ && bid.robots[j].at > robots_[j].at) robots_[j] = bid.robots[j];
   }
 
+  // The simulator's board: its done tasks are done here, and counted as this robot's when it
+  // did them (the simulator may see a service end before this robot does: it counts from the
+  // moment the robot entered the circle).
+  void hear_world(const TaskStates& board) {
+    if (board.tasks.size() != board_.size() || board.claims.size() != robots_.size())
+      throw std::runtime_error("the world's board on topic '" + world_board_->topic() + "' has " + std::to_string(board.tasks.size()) +
+                               " tasks and " + std::to_string(board.claims.size()) + " agents, this robot has " +
+                               std::to_string(board_.size()) + " and " + std::to_string(robots_.size()));
+    world_ = board;
+    world_seen_ = true;
+    for (std::size_t k = 0; k < board_.size(); ++k) {
+      const TaskState& s = world_.tasks[k];
+      if (s.task_phase() != TaskPhase::done || board_.done(k)) continue;
+      board_.set_done(k);
+      if (s.by != static_cast<std::int32_t>(id_)) continue;
+      agent_->metrics().add("tasks_done");
+      agent_->metrics().add("value_collected", s.value);
+      if (claim_ == static_cast<int>(k)) {
+        claim_ = -1;
+        serving_since_ = -1;
+      }
+    }
+  }
+
   // What another robot said, recently enough to count.
   bool fresh(std::size_t j, double t) const { return j != id_ && robots_[j].at >= 0 && t - robots_[j].at <= memory_; }
 
@@ -343,9 +365,15 @@ private:
   }
 
   // Another robot serves task k, and this one does not, or began after it (or at the same
-  // time, with a higher agent id).
+  // time, with a higher agent id). With the world's board: the robot the simulator sees in
+  // the circle, when it is committed to the task (not one passing by), and is not this one.
   bool served_by_other(std::size_t k, double t) const {
     const int task = static_cast<int>(k);
+    if (world_seen_) {
+      const TaskState& s = world_.tasks[k];
+      return s.task_phase() == TaskPhase::serving && s.by >= 0 && s.by != static_cast<std::int32_t>(id_) &&
+             world_.claims[static_cast<std::size_t>(s.by)] == task;
+    }
     const bool mine = claim_ == task && serving_since_ >= 0;
     for (std::size_t j = 0; j < robots_.size(); ++j) {
       const Status& s = robots_[j];
@@ -365,10 +393,10 @@ private:
     }
     const Task& task = board_[claim_];
     if (serving_since_ < 0) {
-      if (std::hypot(task.x - x, task.y - y) >= task.radius) return;
+      if (!task.contains(x, y)) return;
       serving_since_ = t;
     }
-    if (t - serving_since_ + time_tolerance < task.duration) return;
+    if (!served_long_enough(task, serving_since_, t)) return;
     board_.set_done(claim_);
     agent_->metrics().add("tasks_done");
     agent_->metrics().add("value_collected", task.value_at(t));
@@ -428,35 +456,22 @@ private:
     return std::nullopt;
   }
 
-  Look look(std::size_t k, double t) const {
+  // How a task is drawn, from what this robot knows of it.
+  TaskPhase look(std::size_t k, double t) const {
     const Task& task = board_[k];
-    if (board_.done(k)) return Look::done;
-    if (t < task.appear) return Look::pending;
-    if (t >= task.deadline) return Look::expired;
+    if (board_.done(k)) return TaskPhase::done;
+    if (t < task.appear) return TaskPhase::waiting;
+    if (t >= task.deadline) return TaskPhase::expired;
     const int kk = static_cast<int>(k);
-    if (claim_ == kk && serving_since_ >= 0) return Look::served;
-    Look out = claim_ == kk ? Look::claimed : Look::open;
+    if (claim_ == kk && serving_since_ >= 0) return TaskPhase::serving;
+    TaskPhase out = claim_ == kk ? TaskPhase::taken : TaskPhase::open;
     for (std::size_t j = 0; j < robots_.size(); ++j)
-      if (fresh(j, t) && robots_[j].claim == kk) out = std::max(out, robots_[j].serving_since >= 0 ? Look::served : Look::claimed);
+      if (fresh(j, t) && robots_[j].claim == kk) out = std::max(out, robots_[j].serving_since >= 0 ? TaskPhase::serving : TaskPhase::taken);
     return out;
   }
 
   void draw(double t, double x, double y) {
-    looks_.resize(board_.size());
-    for (std::size_t k = 0; k < board_.size(); ++k) looks_[k] = look(k, t);
-    if (looks_ != drawn_) {
-      drawn_ = looks_;
-      ascari::Drawing& layer = agent_->drawings().layer("tasks");
-      layer.clear();
-      for (std::size_t k = 0; k < board_.size(); ++k) {
-        const Task& task = board_[k];
-        static constexpr ascari::Color colors[] = {{170, 170, 170}, {40, 110, 220}, {240, 150, 30},
-                                                   {240, 150, 30},  {60, 170, 80},  {200, 60, 60}};
-        const Look l = looks_[k];
-        layer.circle({task.x, task.y}, task.radius, colors[static_cast<int>(l)], l == Look::served || l == Look::done, 2);
-        layer.text({task.x, task.y + task.radius}, task.name, colors[static_cast<int>(l)]);
-      }
-    }
+    if (!world_tasks_) draw_tasks(t);
     ascari::Drawing& line = agent_->drawings().layer("assignment");
     if (line.shapes().empty() && claim_ < 0 && !recharging_) return;
     line.clear();
@@ -464,6 +479,20 @@ private:
       line.line({x, y}, {chargers_[charger_][0], chargers_[charger_][1]}, ascari::Color{60, 170, 80}, 2);
     else if (claim_ >= 0)
       line.line({x, y}, {board_[claim_].x, board_[claim_].y}, ascari::Color{240, 150, 30}, 2);
+  }
+
+  void draw_tasks(double t) {
+    looks_.resize(board_.size());
+    for (std::size_t k = 0; k < board_.size(); ++k) looks_[k] = look(k, t);
+    if (looks_ == drawn_) return;
+    drawn_ = looks_;
+    ascari::Drawing& layer = agent_->drawings().layer("tasks");
+    layer.clear();
+    for (std::size_t k = 0; k < board_.size(); ++k) {
+      const Task& task = board_[k];
+      layer.circle({task.x, task.y}, task.radius, phase_color(looks_[k]), phase_filled(looks_[k]), 2);
+      layer.text({task.x, task.y + task.radius}, task.name, phase_color(looks_[k]));
+    }
   }
 
   ascari::AgentSetup* agent_ = nullptr;
@@ -480,6 +509,10 @@ private:
   ascari::CommandId v_{}, w_{}, charging_{};
   std::uint32_t id_ = 0;
   std::unique_ptr<ascari::Transceiver<Bid>> channel_;
+  bool world_tasks_ = false;
+  std::unique_ptr<ascari::Receiver<TaskStates>> world_board_;  // with world_tasks
+  TaskStates world_;                                            // the last board heard
+  bool world_seen_ = false;
   ascari::Neighbours<Bid> neighbours_;  // for their prices
   std::vector<Status> robots_;           // by agent id; this robot's own as last broadcast
 
@@ -499,7 +532,7 @@ private:
   std::size_t charger_ = 0;
   double travelled_ = 0, last_x_ = 0, last_y_ = 0;
   bool has_last_ = false;
-  std::vector<Look> looks_, drawn_;  // what the tasks layer shows
+  std::vector<TaskPhase> looks_, drawn_;  // what the tasks layer shows
 };
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <ascari/value.hpp>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -27,7 +28,16 @@ struct Task {
   double radius = 0.5;                                         // m: where a robot serves it
 
   double value_at(double t) const { return value + value_rate * (t - appear); }
+  // Where a robot at (px, py) serves it.
+  bool contains(double px, double py) const { return std::hypot(px - x, py - y) < radius; }
 };
+
+// Below any time step: times that are sums of steps meet the durations they should.
+constexpr double time_tolerance = 1e-9;
+
+// A robot that has served a task since `since` has done it at t: the one rule of the law and
+// of the tasks world plugin, so that both see a task done at the same control step.
+inline bool served_long_enough(const Task& task, double since, double t) { return t - since + time_tolerance >= task.duration; }
 
 // TASKS: a list of {name, at: [x, y], value, appear, deadline, value_rate, duration, radius};
 // throws ascari::ParameterError at the place in the config of what is wrong.

@@ -88,8 +88,8 @@ std::optional<Resource> Locator::locate(double x, double y) const {
   return best;
 }
 
-Occupancy::Occupancy(const TrafficMap& map, double lane, std::size_t robots)
-    : map_(&map), locator_(map, lane), occupied_(robots), last_node_(robots) {
+Occupancy::Occupancy(const TrafficMap& map, double lane, std::size_t robots, double period)
+    : map_(&map), locator_(map, lane), occupied_(robots), last_node_(robots), period_(period) {
   occupants_.reserve(robots);
 }
 
@@ -97,17 +97,18 @@ void Occupancy::reset() {
   std::fill(occupied_.begin(), occupied_.end(), std::nullopt);
   std::fill(last_node_.begin(), last_node_.end(), std::nullopt);
   sampled_ = false;
+  conflict_samples_ = off_map_samples_ = 0;
   contacts_.clear();
   contacts_before_.clear();
   totals_ = {};
 }
 
-void Occupancy::update(std::span<const Point> positions, double dt) {
+void Occupancy::update(std::span<const Point> positions) {
   occupants_.clear();
   for (std::size_t k = 0; k < occupied_.size(); ++k) {
     const std::optional<Resource> on = occupied_[k] = locator_.locate(positions[k].x, positions[k].y);
     if (!on) {
-      totals_.off_map += dt;
+      ++off_map_samples_;
       continue;
     }
     occupants_.emplace_back(*on, static_cast<std::uint32_t>(k));
@@ -130,7 +131,9 @@ void Occupancy::update(std::span<const Point> positions, double dt) {
   }
   for (const Contact& c : contacts_)
     if (!std::binary_search(contacts_before_.begin(), contacts_before_.end(), c)) ++totals_.conflicts;
-  totals_.conflict_time += dt * static_cast<double>(contacts_.size());
+  conflict_samples_ += contacts_.size();
+  totals_.conflict_time = period_ * static_cast<double>(conflict_samples_);
+  totals_.off_map = period_ * static_cast<double>(off_map_samples_);
 }
 
 }  // namespace ascari::traffic

@@ -56,13 +56,13 @@ struct OccupancyTotals {
   std::uint64_t nodes_visited = 0;  // arrivals at a node other than the last one the robot was on
 };
 
-// Samples the robots' positions, one call per control step, each sample standing for `dt`
+// Samples the robots' positions, one call per control step, each sample standing for `period`
 // seconds.
 class Occupancy {
 public:
-  Occupancy(const TrafficMap& map, double lane, std::size_t robots);
+  Occupancy(const TrafficMap& map, double lane, std::size_t robots, double period);
 
-  void update(std::span<const Point> positions, double dt);
+  void update(std::span<const Point> positions);
   void reset();
 
   // Per robot, what it occupies at the last sample.
@@ -77,7 +77,9 @@ private:
   Locator locator_;
   std::vector<std::optional<Resource>> occupied_;
   std::vector<std::optional<std::size_t>> last_node_;  // per robot, the last node it was on
+  double period_;
   bool sampled_ = false;
+  std::uint64_t conflict_samples_ = 0, off_map_samples_ = 0;  // (sample, pair), (sample, robot): times counted, not summed
   std::vector<std::pair<Resource, std::uint32_t>> occupants_;  // (resource, robot), sorted
   std::vector<Contact> contacts_, contacts_before_;
   OccupancyTotals totals_;
