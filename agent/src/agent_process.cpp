@@ -185,7 +185,7 @@ void AgentProcess::run() {
         sent.resize(mailboxes[k].outbox.size());
         for (std::size_t m = 0; m < sent.size(); ++m) to_frame(mailboxes[k].outbox.begin()[m], topics, sent[m]);
         mailboxes[k].outbox.clear();
-        if (laws[k]) publications[k].collect(laws[k]->drawings(), laws[k]->metrics(), commands.agents[k].published);
+        if (laws[k]) publications[k].collect(*laws[k], commands.agents[k].published);
       }
     } catch (const ControlLawError& e) {
       tell_failure(e);

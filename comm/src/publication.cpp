@@ -9,9 +9,9 @@ namespace {
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }  // NaN equals NaN
 }  // namespace
 
-void PublicationTracker::collect(const Drawings& drawings, const Metrics& metrics, wire::Publication& out) {
+void PublicationTracker::collect(const Publisher& law, wire::Publication& out) {
   out.clear();
-  const std::deque<Drawing>& layers = drawings.layers();
+  const std::deque<Drawing>& layers = law.drawings().layers();
   layer_revisions_.resize(layers.size(), ~std::uint64_t{0});
   for (std::size_t k = 0; k < layers.size(); ++k)
     if (layers[k].revision() != layer_revisions_[k]) {
@@ -19,7 +19,7 @@ void PublicationTracker::collect(const Drawings& drawings, const Metrics& metric
       out.layers.push_back({layers[k].name(), layers[k].shapes()});
     }
 
-  const auto& values = metrics.values();
+  const auto& values = law.metrics().values();
   if (values.size() < values_sent_.size()) values_sent_.clear();  // cleared by a reset: all again
   for (std::size_t k = 0; k < values.size(); ++k) {
     if (k < values_sent_.size() && same_bits(values_sent_[k], values[k].second)) continue;
@@ -28,7 +28,7 @@ void PublicationTracker::collect(const Drawings& drawings, const Metrics& metric
     else values_sent_.push_back(values[k].second);
   }
 
-  const std::vector<Metrics::Series>& series = metrics.series();
+  const std::vector<Metrics::Series>& series = law.metrics().series();
   if (series.size() < samples_sent_.size()) samples_sent_.clear();
   samples_sent_.resize(series.size(), 0);
   for (std::size_t k = 0; k < series.size(); ++k) {
@@ -50,9 +50,9 @@ std::string shape_fault(const Shape& s) {
   return {};
 }
 
-void apply(const wire::Publication& publication, PublishedCopy& copy) {
+void apply(const wire::Publication& publication, Publisher& copy) {
   for (const wire::DrawingLayer& layer : publication.layers) {
-    Drawing& d = copy.drawings.layer(layer.name);
+    Drawing& d = copy.drawings().layer(layer.name);
     d.clear();
     for (const Shape& s : layer.shapes) {
       if (const std::string fault = shape_fault(s); !fault.empty()) throw wire::ProtocolError(fault + " in drawing layer '" + layer.name + "'");
@@ -60,9 +60,9 @@ void apply(const wire::Publication& publication, PublishedCopy& copy) {
     }
   }
   try {
-    for (const wire::MetricValue& v : publication.values) copy.metrics.set(v.name, v.value);
+    for (const wire::MetricValue& v : publication.values) copy.metrics().set(v.name, v.value);
     for (const wire::MetricSamples& s : publication.series)
-      for (const wire::MetricSample& sample : s.samples) copy.metrics.sample(s.name, sample.time, sample.value);
+      for (const wire::MetricSample& sample : s.samples) copy.metrics().sample(s.name, sample.time, sample.value);
   } catch (const std::invalid_argument& e) {
     throw wire::ProtocolError(e.what());
   }

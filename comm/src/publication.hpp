@@ -6,8 +6,7 @@
 
 #include "wire_format.hpp"
 
-#include <ascari/drawing.hpp>
-#include <ascari/metrics.hpp>
+#include <ascari/publisher.hpp>
 
 #include <cstdint>
 #include <string>
@@ -18,7 +17,7 @@ namespace ascari {
 // Agent side: what changed since the last collect().
 class PublicationTracker {
 public:
-  void collect(const Drawings& drawings, const Metrics& metrics, wire::Publication& out);
+  void collect(const Publisher& law, wire::Publication& out);
 
 private:
   std::vector<std::uint64_t> layer_revisions_;  // as sent, by layer index
@@ -26,14 +25,9 @@ private:
   std::vector<std::size_t> samples_sent_;       // by series index
 };
 
-// What the server keeps of one agent process's control law.
-struct PublishedCopy {
-  Drawings drawings;
-  Metrics metrics;
-};
-
-// Server side. Throws wire::ProtocolError for a malformed shape or metric name.
-void apply(const wire::Publication& publication, PublishedCopy& copy);
+// Server side, into its copy of the law's publisher. Throws wire::ProtocolError for a
+// malformed shape or metric name.
+void apply(const wire::Publication& publication, Publisher& copy);
 
 // Why a shape cannot be drawn (a kind out of range, points that do not fit its kind, a
 // non-finite size), or empty when it can.

@@ -314,7 +314,7 @@ void AgentServer::receive_commands(StateDatabase& database, std::vector<Mailbox>
       outbox.clear();
       for (wire::Outgoing& m : in.outbox) from_frame(m, topics, outbox.add());
       if (in.published.empty()) continue;
-      if (!published_[i]) published_[i] = std::make_unique<PublishedCopy>();
+      if (!published_[i]) published_[i] = std::make_unique<Publisher>();
       try {
         apply(in.published, *published_[i]);
       } catch (const wire::ProtocolError& e) {

@@ -58,7 +58,7 @@ public:
   // agent process that disconnects or misses the step timeout is handled by the policy.
   void receive_commands(StateDatabase& database, std::vector<Mailbox>& mailboxes, TopicDirectory& topics) override;
   // Serves connections and handshakes between steps without blocking.
-  const PublishedCopy* published(std::size_t agent) const override { return published_[agent].get(); }
+  const Publisher* published(std::size_t agent) const override { return published_[agent].get(); }
   void poll() override;
   // Tells every connected peer the run is over (failed: it ended with the error `reason`).
   void shutdown(const std::string& reason, bool failed);
@@ -84,7 +84,7 @@ private:
   bool started_ = false;
   std::uint64_t awaited_step_ = 0;
   std::size_t replies_missing_ = 0;
-  std::vector<std::unique_ptr<PublishedCopy>> published_;  // per agent, once it published something
+  std::vector<std::unique_ptr<Publisher>> published_;  // per agent, once it published something
   std::vector<std::size_t> lost_;  // agents whose process was lost since the last exchange
   std::optional<std::string> failure_;
 };

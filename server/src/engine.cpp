@@ -129,14 +129,14 @@ void Engine::update_world() {
 const Drawings* Engine::drawings(std::size_t i) const {
   if (i >= control_laws_.size()) return &world_plugins_.at(i - control_laws_.size())->drawings();
   if (const ControlLawHost* law = control_laws_[i].get()) return &law->drawings();
-  const PublishedCopy* copy = remote_ ? remote_->published(i) : nullptr;
-  return copy ? &copy->drawings : nullptr;
+  const Publisher* copy = remote_ ? remote_->published(i) : nullptr;
+  return copy ? &copy->drawings() : nullptr;
 }
 
 const Metrics* Engine::metrics(std::size_t i) const {
   if (const ControlLawHost* law = control_laws_[i].get()) return &law->metrics();
-  const PublishedCopy* copy = remote_ ? remote_->published(i) : nullptr;
-  return copy ? &copy->metrics : nullptr;
+  const Publisher* copy = remote_ ? remote_->published(i) : nullptr;
+  return copy ? &copy->metrics() : nullptr;
 }
 
 void Engine::reset() {

@@ -27,7 +27,7 @@ public:
   virtual void receive_commands(StateDatabase& database, std::vector<Mailbox>& mailboxes, TopicDirectory& topics) = 0;
   // What agent i's control law published (drawings, metrics), as its last commands brought
   // it; null when it published nothing or does not run elsewhere.
-  virtual const PublishedCopy* published(std::size_t agent) const = 0;
+  virtual const Publisher* published(std::size_t agent) const = 0;
   // Serve the network between control steps without blocking.
   virtual void poll() = 0;
 };

@@ -65,6 +65,15 @@ TEST(Consensus, EveryoneReachesTheAverageWithIdealCommunication) {
   EXPECT_DOUBLE_EQ(mean(run.values()), 4.5);
   run.until(3);
   for (double x : run.values()) EXPECT_NEAR(x, 4.5, 1e-6);
+  // The metrics say the same: each agent's latest value, and its history from its first update.
+  for (std::size_t i = 0; i < 10; ++i) {
+    const Metrics& m = *run.engine.metrics(i);
+    ASSERT_EQ(m.values().size(), 1u);
+    EXPECT_NEAR(m.values()[0].second, 4.5, 1e-6);
+    ASSERT_EQ(m.series().size(), 1u);
+    EXPECT_GE(m.series()[0].samples.size(), 29u);
+    EXPECT_EQ(m.series()[0].samples.back().second, m.values()[0].second);
+  }
 }
 
 TEST(Consensus, OnALineOfNeighboursTheAverageIsKept) {

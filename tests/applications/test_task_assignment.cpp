@@ -4,13 +4,18 @@
 // at once, judged from the true states (a robot arriving at a task another serves gives way);
 // tasks that appear late are done, tasks past their deadline or worth nothing by then are not;
 // a robot low on charge recharges first; bad TASKS and parameters are refused at their place
-// in the config; two runs are the same.
+// in the config; two runs are the same. With the simulator's `tasks` world plugin: its done and
+// expired agree with a check of the true states of our own, robots out of range of the doer
+// learn at once that a task is done, the bundled config serves no task twice, bad TASKS are
+// refused through the plugin too, and agents in processes do what agents in threads do.
 #include "engine.hpp"
+#include "process.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <optional>
 #include <random>
@@ -69,22 +74,27 @@ public:
     std::size_t robot;
     double from, to;
   };
+  struct Spot {
+    double x, y, radius, duration;
+  };
 
   ServiceWatch(const std::vector<Job>& jobs, std::size_t robots, double radius, double duration)
-      : jobs_(jobs), radius_(radius), duration_(duration), inside_since_(robots, std::vector<double>(jobs.size(), -1)), services_(jobs.size()) {}
+      : ServiceWatch(spots(jobs, radius, duration), robots) {}
+  ServiceWatch(std::vector<Spot> spots, std::size_t robots)
+      : spots_(std::move(spots)), inside_since_(robots, std::vector<double>(spots_.size(), -1)), services_(spots_.size()) {}
 
   void update(const StateDatabase& db) {
     for (std::size_t r = 0; r < inside_since_.size(); ++r)
-      for (std::size_t k = 0; k < jobs_.size(); ++k) {
+      for (std::size_t k = 0; k < spots_.size(); ++k) {
         double& since = inside_since_[r][k];
-        const bool inside = std::hypot(db.state(r)[0] - jobs_[k].x, db.state(r)[1] - jobs_[k].y) < radius_;
+        const bool inside = std::hypot(db.state(r)[0] - spots_[k].x, db.state(r)[1] - spots_[k].y) < spots_[k].radius;
         if (inside && since < 0) since = db.time();
         if (!inside && since >= 0) close(r, k, db.time());
       }
   }
   void finish(double t) {
     for (std::size_t r = 0; r < inside_since_.size(); ++r)
-      for (std::size_t k = 0; k < jobs_.size(); ++k)
+      for (std::size_t k = 0; k < spots_.size(); ++k)
         if (inside_since_[r][k] >= 0) close(r, k, t);
   }
   const std::vector<Service>& of(std::size_t task) const { return services_[task]; }
@@ -99,21 +109,35 @@ public:
     return out;
   }
 
+  // The number of such pairs.
+  std::size_t overlap_count() const {
+    std::size_t n = 0;
+    for (const std::vector<Service>& task : services_)
+      for (const Service& a : task)
+        for (const Service& b : task) n += a.robot < b.robot && a.from < b.to && b.from < a.to;
+    return n;
+  }
+
 private:
+  static std::vector<Spot> spots(const std::vector<Job>& jobs, double radius, double duration) {
+    std::vector<Spot> out;
+    for (const Job& j : jobs) out.push_back({j.x, j.y, radius, duration});
+    return out;
+  }
   void close(std::size_t r, std::size_t k, double t) {
     double& since = inside_since_[r][k];
-    if (t - since >= duration_ - 1e-9) services_[k].push_back({r, since, t});
+    if (t - since >= spots_[k].duration - 1e-9) services_[k].push_back({r, since, t});
     since = -1;
   }
 
-  std::vector<Job> jobs_;
-  double radius_, duration_;
+  std::vector<Spot> spots_;
   std::vector<std::vector<double>> inside_since_;
   std::vector<std::vector<Service>> services_;
 };
 
 struct Simulation {
-  explicit Simulation(const std::string& yaml) : config(parse_world(yaml, "tasks.yaml", {})), plugins({ASCARI_PLUGIN_DIR}), engine(config, plugins, 1) {}
+  explicit Simulation(const std::string& yaml) : Simulation(parse_world(yaml, "tasks.yaml", {})) {}
+  explicit Simulation(WorldConfig world) : config(std::move(world)), plugins({ASCARI_PLUGIN_DIR}), engine(config, plugins, 1) {}
 
   double metric(std::size_t agent, const std::string& name) const {
     for (const auto& [n, v] : engine.control_law(agent)->metrics().values())
@@ -132,6 +156,13 @@ struct Simulation {
     return out;
   }
   double time() const { return engine.database().time(); }
+  // A metric of the world plugin `tasks` (the first of WORLD_PLUGINS).
+  double world_metric(const std::string& name) const {
+    for (const auto& [n, v] : engine.world_plugins().at(0)->metrics().values())
+      if (n == name) return v;
+    ADD_FAILURE() << "no world metric " << name;
+    return 0;
+  }
 
   WorldConfig config;
   PluginLoader plugins;
@@ -455,4 +486,282 @@ TEST(TaskAssignment, BadTasksAndParametersAreRefusedAtTheirPlace) {
   yaml = world_text({{0, 0, 1, 1, ", recharge_below: 0.3"}}, {{1, 2, 5}});
   error = init_error(yaml);
   EXPECT_NE(error.find(place(yaml, "0.3") + " recharge_below: the behaviour 'bot' has no state 'charge'"), std::string::npos) << error;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The simulator's `tasks` world plugin.
+
+namespace {
+
+const std::string tasks_plugin = "  WORLD_PLUGINS:\n  - plugin: tasks\n";
+const std::string world_tasks = ", world_tasks: true";
+
+// The tasks of a world's TASKS, read here on our own, with the documented defaults.
+struct Spec {
+  double x, y, radius, duration, appear, deadline, value, value_rate;
+};
+std::vector<Spec> specs_of(const WorldConfig& world) {
+  std::vector<Spec> out;
+  for (const Value& e : world.world.find("TASKS")->as_list()) {
+    const auto number = [&](const char* key, double fallback) { return e.find(key) ? e.find(key)->as_number() : fallback; };
+    const auto at = e.at("at").as<std::array<double, 2>>();
+    out.push_back({at[0], at[1], number("radius", 0.5), number("duration", 0), number("appear", 0),
+                   number("deadline", std::numeric_limits<double>::infinity()), e.at("value").as_number(), number("value_rate", 0)});
+  }
+  return out;
+}
+std::vector<ServiceWatch::Spot> spots_of(const std::vector<Spec>& specs) {
+  std::vector<ServiceWatch::Spot> out;
+  for (const Spec& s : specs) out.push_back({s.x, s.y, s.radius, s.duration});
+  return out;
+}
+
+// The tasks' fate from the true states, judged our own way at each control step, before it
+// runs: a task is done once some robot has been in its circle, while the task was open, for
+// its duration; expired at its deadline otherwise.
+class Referee {
+public:
+  Referee(std::vector<Spec> tasks, std::size_t robots)
+      : tasks_(std::move(tasks)), since_(robots, std::vector<double>(tasks_.size(), -1)), done_at_(tasks_.size(), -1),
+        expired_(tasks_.size(), false) {}
+
+  void judge(const StateDatabase& db) {
+    const double t = db.time();
+    for (std::size_t k = 0; k < tasks_.size(); ++k) {
+      const Spec& task = tasks_[k];
+      if (done_at_[k] >= 0 || expired_[k] || t < task.appear) continue;
+      if (t >= task.deadline) {
+        expired_[k] = true;
+        ++expired;
+        continue;
+      }
+      for (std::size_t r = 0; r < since_.size(); ++r) {
+        double& since = since_[r][k];
+        if (std::hypot(db.state(r)[0] - task.x, db.state(r)[1] - task.y) >= task.radius) {
+          since = -1;
+          continue;
+        }
+        if (since < 0) since = t;
+        if (done_at_[k] < 0 && t - since >= task.duration - 1e-9) {
+          done_at_[k] = t;
+          ++done;
+          value += task.value + task.value_rate * (t - task.appear);
+          latency += t - task.appear;
+        }
+      }
+    }
+  }
+  double done_at(std::size_t k) const { return done_at_[k]; }
+  bool expired_task(std::size_t k) const { return expired_[k]; }
+
+  double done = 0, expired = 0, value = 0, latency = 0;
+
+private:
+  std::vector<Spec> tasks_;
+  std::vector<std::vector<double>> since_;
+  std::vector<double> done_at_;
+  std::vector<bool> expired_;
+};
+
+const Drawing* layer_of(const Drawings& drawings, const std::string& name) {
+  for (const Drawing& d : drawings.layers())
+    if (d.name() == name) return &d;
+  return nullptr;
+}
+
+struct Judged {
+  std::string disagreements;  // steps where the plugin's counts differ from the referee's
+  double done = 0, expired = 0;
+  std::size_t overlaps = 0;
+};
+
+// Runs `run` until `limit`, the referee judging at each control step and the plugin's done
+// and expired compared with it after each.
+Judged judge_run(Simulation& run, double limit) {
+  const std::vector<Spec> specs = specs_of(run.config);
+  Referee referee(specs, run.engine.database().size());
+  ServiceWatch watch(spots_of(specs), run.engine.database().size());
+  Judged out;
+  while (run.time() < limit - 1e-9) {
+    const StateDatabase& db = run.engine.database();
+    if (db.step() % run.config.control_every == 0) referee.judge(db);
+    run.engine.step();
+    watch.update(db);
+    if (run.world_metric("done") != referee.done || run.world_metric("expired") != referee.expired)
+      out.disagreements += "t = " + num(run.time()) + ": done " + num(run.world_metric("done")) + " vs " + num(referee.done) +
+                           ", expired " + num(run.world_metric("expired")) + " vs " + num(referee.expired) + "; ";
+  }
+  watch.finish(run.time());
+  EXPECT_NEAR(run.world_metric("value_collected"), referee.value, 1e-9);
+  EXPECT_NEAR(run.world_metric("mean_latency"), referee.done > 0 ? referee.latency / referee.done : 0, 1e-9);
+  // The world's drawing shows each task in its phase: done filled green, expired red.
+  const Drawing* tasks = layer_of(run.engine.world_plugins().at(0)->drawings(), "tasks");
+  EXPECT_TRUE(tasks && tasks->shapes().size() == 2 * specs.size());
+  for (std::size_t k = 0; tasks && k < specs.size() && 2 * k < tasks->shapes().size(); ++k) {
+    const Shape& circle = tasks->shapes()[2 * k];
+    EXPECT_EQ(circle.filled, referee.done_at(k) >= 0) << "task " << k;
+    if (referee.done_at(k) >= 0) {
+      EXPECT_EQ(circle.color, (Color{60, 170, 80})) << "task " << k;
+    } else if (referee.expired_task(k)) {
+      EXPECT_EQ(circle.color, (Color{200, 60, 60})) << "task " << k;
+    }
+  }
+  out.done = referee.done;
+  out.expired = referee.expired;
+  out.overlaps = watch.overlap_count();
+  EXPECT_EQ(run.world_metric("double_service"), static_cast<double>(out.overlaps));
+  return out;
+}
+
+}  // namespace
+
+TEST(TasksWorld, DoneAndExpiredAgreeWithTheTrueStates) {
+  const std::vector<Job> jobs{{4, 0, 20},
+                              {4, 4, 20, ", appear: 20, deadline: 80"},
+                              {-6, 0, 30, ", deadline: 5"},                              // expires undone
+                              {0, -6, 20, ", value_rate: -4"},                           // never worth it
+                              {-3, 3, 25, ", value_rate: -0.3, duration: 0, radius: 0.8"},  // done on arrival
+                              {6, -4, 15, ", appear: 10, deadline: 30, duration: 2"}};
+  // With and without the robots reading the board: the plugin judges the same either way.
+  for (const std::string& extra : {world_tasks, std::string()}) {
+    SCOPED_TRACE(extra.empty() ? "robots on their own" : "robots reading the board");
+    const std::vector<Robot> robots{{0, 0, 1, 1, extra}, {0, 4, 1, 1, extra}, {2, -2, 0.8, 1, extra}};
+    Simulation run(world_text(robots, jobs, lossy, tasks_plugin));
+    const Judged j = judge_run(run, 60);
+    EXPECT_EQ(j.disagreements, "");
+    EXPECT_EQ(j.done, 4) << "t0, t1, t4, t5";
+    EXPECT_EQ(j.expired, 1) << "t2";
+    EXPECT_EQ(j.overlaps, 0u);
+    EXPECT_EQ(run.world_metric("double_service"), 0);
+    // The robots count what the simulator counts.
+    EXPECT_EQ(run.total("tasks_done"), run.world_metric("done"));
+    EXPECT_NEAR(run.total("value_collected"), run.world_metric("value_collected"), 1e-9);
+    // One drawing of the tasks: the world's when the robots read its board, else each robot's.
+    EXPECT_EQ(layer_of(run.engine.control_law(0)->drawings(), "tasks") != nullptr, extra.empty());
+  }
+}
+
+TEST(TasksWorld, RobotsOutOfRangeOfTheDoerLearnFromTheSimulator) {
+  // r0 next to t0, r1 far off: they hear each other only within 1 m, so both go for t0. On
+  // their own r1 learns that r0 has it only when it gets there; with the board, as soon as r0
+  // serves it.
+  const std::vector<Job> jobs{{0, 0, 30}};
+  const std::string hearing = ", COMMUNICATION_AREA: circle(1)";
+  double pursued[2] = {0, 0}, travelled[2] = {0, 0}, served_from = 0, done_at = 0;
+  for (int with = 0; with < 2; ++with) {
+    const std::string extra = hearing + (with ? world_tasks : "");
+    Simulation run(world_text({{-2, 0, 1, 1, extra}, {8, 0, 1, 1, extra}}, jobs, "  - plugin: range\n", tasks_plugin));
+    ServiceWatch watch(jobs, 2, 0.5, 3);
+    while (run.time() < 30 - 1e-9) {
+      run.engine.step();
+      watch.update(run.engine.database());
+      if (run.metric(1, "assigned_task") == 0) pursued[with] = run.time();
+    }
+    watch.finish(run.time());
+    travelled[with] = run.metric(1, "distance_travelled");
+    ASSERT_FALSE(watch.of(0).empty());
+    EXPECT_EQ(watch.of(0)[0].robot, 0u);
+    served_from = watch.of(0)[0].from;
+    done_at = served_from + 3;
+    EXPECT_EQ(run.world_metric("done"), 1);
+    if (with) {
+      EXPECT_EQ(watch.of(0).size(), 1u) << "r1 never serves it";
+      EXPECT_EQ(run.total("tasks_done"), 1);
+    }
+  }
+  SCOPED_TRACE("r0 serves from t = " + num(served_from) + "; r1 pursues until " + num(pursued[0]) + " on its own, " + num(pursued[1]) +
+               " with the board; drives " + num(travelled[0]) + " and " + num(travelled[1]) + " m");
+  EXPECT_GT(pursued[0], done_at) << "on its own r1 goes on after t0 is done";
+  EXPECT_LE(pursued[1], served_from + 0.3) << "with the board it stops two control steps after r0 is in";
+  EXPECT_LT(travelled[1], travelled[0] / 2);
+}
+
+TEST(TasksWorld, WithTheBoardRobotsThatNeverHearEachOtherDoNotServeOneTaskTogether) {
+  // Both take t0, which takes 5 s; r1 gets there while r0 serves it. On their own they both
+  // serve it; with the board, r1 gives way.
+  const std::vector<Job> jobs{{0, 0, 30, ", duration: 5"}};
+  const std::string deaf = ", COMMUNICATION_AREA: circle(0.01)";
+  for (int with = 0; with < 2; ++with) {
+    SCOPED_TRACE(with ? "with the board" : "on their own");
+    const std::string extra = deaf + (with ? world_tasks : "");
+    Simulation run(world_text({{-3, 0, 1, 1, extra}, {0, 5, 1, 1, extra}}, jobs, "  - plugin: range\n", tasks_plugin));
+    ServiceWatch watch(jobs, 2, 0.5, 5);
+    while (run.time() < 30 - 1e-9) {
+      run.engine.step();
+      watch.update(run.engine.database());
+    }
+    watch.finish(run.time());
+    EXPECT_EQ(run.world_metric("done"), 1);
+    EXPECT_EQ(run.world_metric("double_service"), static_cast<double>(watch.overlap_count()));
+    if (with) {
+      EXPECT_EQ(watch.overlaps(), "");
+      ASSERT_EQ(watch.of(0).size(), 1u);
+      EXPECT_EQ(watch.of(0)[0].robot, 0u);
+      EXPECT_EQ(run.total("tasks_done"), 1);
+    } else {
+      EXPECT_EQ(watch.overlap_count(), 1u) << "the limitation the board lifts";
+    }
+  }
+}
+
+TEST(TasksWorld, TheBundledConfigServesEveryTaskOnce) {
+  Simulation run(load_world_file(std::string(ASCARI_TEST_DATA_DIR) + "/../configs/task-assignment.yaml"));
+  ASSERT_EQ(run.config.world_plugins.size(), 1u);
+  const Judged j = judge_run(run, 120);
+  EXPECT_EQ(j.disagreements, "");
+  EXPECT_EQ(j.done, 10);
+  EXPECT_EQ(j.overlaps, 0u);
+  EXPECT_EQ(run.world_metric("double_service"), 0);
+  EXPECT_EQ(run.total("tasks_done"), 10);
+  EXPECT_NEAR(run.total("value_collected"), run.world_metric("value_collected"), 1e-9);
+  const Metrics& metrics = run.engine.world_plugins().at(0)->metrics();
+  ASSERT_EQ(metrics.series().size(), 1u);
+  EXPECT_EQ(metrics.series()[0].name, "open_tasks");
+  EXPECT_EQ(metrics.series()[0].samples.size(), 120u) << "once a second";
+}
+
+TEST(TasksWorld, BadEntriesAreRefusedAtTheirPlaceThroughThePlugin) {
+  // Robots with no control law: only the plugin reads TASKS.
+  const auto bare = [](const std::string& tasks, const std::string& plugin_keys = "") {
+    return "WORLD:\n  TIME_STEP: 0.1\n" + (tasks.empty() ? "" : "  TASKS:\n" + tasks) + behaviours +
+           "  AGENTS:\n  - {agent: r0, BEHAVIOR: bot, INITIAL: {x: 0, y: 0, theta: 0}}\n" + tasks_plugin + plugin_keys;
+  };
+  std::string yaml = bare("  - {name: t0, at: [1, 2], value: 5, dedline: 3}\n");
+  std::string error = init_error(yaml);
+  EXPECT_NE(error.find("world plugin 'tasks'"), std::string::npos) << error;
+  EXPECT_NE(error.find(place(yaml, "dedline: 3", 9) + " TASKS: unknown key 'dedline'"), std::string::npos) << error;
+
+  yaml = bare("  - {name: t0, at: [1, 2], value: 5, radius: 0}\n");
+  error = init_error(yaml);
+  EXPECT_NE(error.find(place(yaml, "radius: 0", 8) + " TASKS: task 't0': radius must be > 0"), std::string::npos) << error;
+
+  yaml = bare("  - {name: t0, at: [1, 2], value: 5}\n", "    perod: 2\n");
+  error = init_error(yaml);
+  EXPECT_NE(error.find(place(yaml, "perod: 2", 7) + " tasks: unknown parameter 'perod'"), std::string::npos) << error;
+
+  yaml = bare("  - {name: t0, at: [1, 2], value: 5}\n", "    period: -1\n");
+  error = init_error(yaml);
+  EXPECT_NE(error.find(place(yaml, "period: -1", 8) + " period must be between 0 and"), std::string::npos) << error;
+
+  error = init_error(bare(""));
+  EXPECT_NE(error.find("the WORLD has no TASKS"), std::string::npos) << error;
+
+  yaml = world_text({{0, 0, 1, 1, ", world_topic: board"}}, {{1, 2, 5}});
+  error = init_error(yaml);
+  EXPECT_NE(error.find(place(yaml, "board") + " world_topic: only with world_tasks: true"), std::string::npos) << error;
+}
+
+TEST(TasksWorld, TheServerReportsItsMetricsAndProcessesDoWhatThreadsDo) {
+  const std::string config = std::string(ASCARI_TEST_DATA_DIR) + "/../configs/task-assignment.yaml";
+  const std::string threads = test::temp_path("tasks-threads.csv"), processes = test::temp_path("tasks-processes.csv");
+  const std::string stats = test::temp_path("tasks-stats.json");
+  const test::ProcessResult t = test::run({ASCARI_BIN_DIR "/ascari-server", config, "--record", threads, "--stats", stats});
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  const std::string summary = t.out + t.err;
+  EXPECT_NE(summary.find("metric tasks.done: 10\n"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("metric tasks.double_service: 0\n"), std::string::npos) << summary;
+  EXPECT_NE(test::read_file(stats).find("\"tasks.value_collected\""), std::string::npos);
+  const test::ProcessResult p = test::run({ASCARI_BIN_DIR "/ascari-launch", config, "--quiet", "--record", processes, "--process-agents", "all"});
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  EXPECT_TRUE(test::read_file(threads) == test::read_file(processes)) << "the records differ";
 }

@@ -161,9 +161,10 @@ std::string world_yaml(const Scenario& s) {
 struct Geometry {
   std::vector<std::array<double, 2>> nodes;
   std::vector<std::array<std::size_t, 2>> arcs;
-  double radius = 0;
+  double radius = 0, half_lane = 0;
 
-  explicit Geometry(const WorldConfig& world) {
+  // `lane`: traffic_map's parameter, 0.6 * radius by default.
+  Geometry(const WorldConfig& world, std::optional<double> lane) {
     const Value& map = *world.world.find("MAP");
     std::vector<std::string> names;
     for (const Value::Entry& e : map.at("nodes").as_map()) {
@@ -175,13 +176,13 @@ struct Geometry {
     };
     for (const Value& arc : map.at("arcs").as_list()) arcs.push_back({index(arc.as_list()[0]), index(arc.as_list()[1])});
     radius = map.find("radius") ? map.at("radius").as_number() : 0.5;
+    half_lane = lane.value_or(0.6 * radius);
   }
 
   // The resource a robot at (x, y) occupies: a node within the radius, else the nearest arc
-  // within a lane's half width (traffic_map's default, 0.6 * radius) of it, numbered after the
-  // nodes; none off the map. Every node and every arc is tried.
+  // within a lane's half width of it, numbered after the nodes; none off the map. Every node
+  // and every arc is tried.
   std::optional<std::size_t> occupied(double x, double y) const {
-    const double half_lane = 0.6 * radius;
     for (std::size_t k = 0; k < nodes.size(); ++k)
       if (std::hypot(x - nodes[k][0], y - nodes[k][1]) < radius) return k;
     std::optional<std::size_t> nearest;
@@ -203,6 +204,7 @@ struct Geometry {
 // The test's own count of what traffic_map reports, by brute force: sampled at the same
 // instants (the states a control step starts from), every robot against every resource, every
 // pair of robots against every other, a contact (resource, pair) looked up in the last sample's.
+// Every robot of these worlds has states x and y, first.
 struct Referee {
   Geometry map;
   std::size_t conflicts = 0, pair_samples = 0, off_map_samples = 0, nodes_visited = 0;
@@ -210,7 +212,7 @@ struct Referee {
   std::vector<std::optional<std::size_t>> last_node;
   bool sampled = false;
 
-  explicit Referee(const WorldConfig& world) : map(world), last_node(world.agents.size()) {}
+  Referee(const WorldConfig& world, std::optional<double> lane) : map(world, lane), last_node(world.agents.size()) {}
 
   void sample(const StateDatabase& db) {
     std::vector<std::optional<std::size_t>> on(db.size());
@@ -243,6 +245,12 @@ struct Outcome {
   std::optional<Referee> referee;  // when asked for
 };
 
+// Whether the test counts too, and with which lane (the plugin's default when none).
+struct Check {
+  bool referee = false;
+  std::optional<double> lane;
+};
+
 double metric(const Metrics& metrics, const std::string& name) {
   for (const auto& [n, v] : metrics.values())
     if (n == name) return v;
@@ -261,13 +269,13 @@ const WorldPluginHost& traffic_map_plugin(const Engine& engine) {
   throw std::runtime_error("the world has no traffic_map in WORLD_PLUGINS");
 }
 
-// Runs `duration` seconds; with `referee`, the test counts conflicts too.
-Outcome run(const WorldConfig& world, double duration, bool referee = false) {
+// Runs `duration` seconds; with a referee, the test counts conflicts too.
+Outcome run(const WorldConfig& world, double duration, Check check = {}) {
   PluginLoader plugins({ASCARI_PLUGIN_DIR});
   Engine engine(world, plugins, 1);  // first: it refuses a bad map
   const StateDatabase& db = engine.database();
   Outcome out;
-  if (referee) out.referee.emplace(world);
+  if (check.referee) out.referee.emplace(world, check.lane);
   while (db.time() < duration - 1e-9) {
     if (out.referee && db.step() % world.control_every == 0) out.referee->sample(db);
     engine.step();
@@ -286,7 +294,7 @@ Outcome run(const WorldConfig& world, double duration, bool referee = false) {
   return out;
 }
 
-Outcome run(const Scenario& s, bool referee = false) { return run(parse_world(world_yaml(s), "traffic.yaml", {}), s.duration, referee); }
+Outcome run(const Scenario& s, Check check = {}) { return run(parse_world(world_yaml(s), "traffic.yaml", {}), s.duration, check); }
 
 // The plugin's metrics are what the test counted itself.
 void expect_referee_agrees(const Outcome& o, double control_period) {
@@ -355,19 +363,185 @@ TEST(TrafficLocks, TheYoungestRequestOfACycleOfWaitsGivesWay) {
   EXPECT_FALSE(a.should_give_way()) << "no cycle left";
 }
 
+namespace {
+
+// n0 (0, 0) - n1 (4, 0) - n2 (8, 0), radius 0.5, so lanes 0.3 m wide each side. p drives along
+// the row at 1 m/s from x = 0.05, u beside it 0.1 m to its right; q is parked on arc n0-n1, r on
+// n2, s off the map. No control law: the dynamics alone move them.
+const std::string row = "{radius: 0.5, nodes: {n0: [0, 0], n1: [4, 0], n2: [8, 0]}, arcs: [[n0, n1], [n1, n2]]}";
+
+std::string row_of_three(const std::string& plugin_parameters, const std::string& map = row) {
+  return R"(WORLD:
+  TIME_STEP: 0.05
+  CONTROL_PERIOD: 0.1
+  MAP: )" + map + R"(
+  BEHAVIORS:
+  - {name: driving, states: [x, y], control_commands: [], DYNAMIC_MAP: {x: '1', y: '0'}}
+  - {name: parked, states: [x, y], control_commands: [], DYNAMIC_MAP: {x: '0', y: '0'}}
+  AGENTS:
+  - {agent: p, BEHAVIOR: driving, INITIAL: {x: 0.05, y: 0}}
+  - {agent: q, BEHAVIOR: parked, INITIAL: {x: 2, y: 0.2}}
+  - {agent: r, BEHAVIOR: parked, INITIAL: {x: 8, y: 0}}
+  - {agent: s, BEHAVIOR: parked, INITIAL: {x: 2, y: 2}}
+  - {agent: u, BEHAVIOR: driving, INITIAL: {x: 0.05, y: -0.1}}
+  WORLD_PLUGINS:
+  - plugin: traffic_map
+)" + plugin_parameters;
+}
+
+}  // namespace
+
+TEST(TrafficMap, CountsConflictsOncePerContactAndTimeInConflictAsComputedByHand) {
+  // At control step k (t = 0.1 k) p and u are at x = 0.05 + 0.1 k: on n0 for k = 0..4, on arc
+  // n0-n1 for 5..34, on n1 for 35..44, on arc n1-n2 for 45..74, on n2 for 75..84, and off the
+  // map (0.55 m past n2) for 85..99. Contacts, each counted once however long it lasts:
+  //   n0 (p, u); n0-n1 (p, q) (p, u) (q, u); n1 (p, u); n1-n2 (p, u); n2 (p, r) (p, u) (r, u)
+  // = 9 conflicts, and 5 + 30 * 3 + 10 + 30 + 10 * 3 = 165 pair-samples = 16.5 s in conflict.
+  // Off the map: p and u 15 samples each, s all 100: 13 s. Nodes visited: n1 and n2 by p and u.
+  const Outcome o = run(parse_world(row_of_three(""), "row.yaml", {}), 10, {.referee = true, .lane = std::nullopt});
+  EXPECT_EQ(o.conflicts, 9);
+  EXPECT_NEAR(o.conflict_time, 16.5, 1e-9);
+  EXPECT_NEAR(o.off_map, 13, 1e-9);
+  EXPECT_EQ(o.nodes_visited, 4);
+  expect_referee_agrees(o, 0.1);
+  EXPECT_EQ(o.referee->conflicts, 9u);
+
+  // Watching p and u only: one contact per resource they share, 5; 3 s off the map.
+  const Outcome pu = run(parse_world(row_of_three("    agents: [p, u]\n"), "row.yaml", {}), 10);
+  EXPECT_EQ(pu.conflicts, 5);
+  EXPECT_NEAR(pu.conflict_time, 0.5 + 3 + 1 + 3 + 1, 1e-9);
+  EXPECT_NEAR(pu.off_map, 3, 1e-9);
+  EXPECT_EQ(pu.nodes_visited, 4);
+}
+
+TEST(TrafficMap, AgreesWithBruteForceOnAnIrregularMapWithWideLanes) {
+  // Diagonal arcs at all angles, lanes as wide as they may be, the node radius (so that near
+  // every node the lanes of its arcs overlap: the nearest arc counts), and 150 robots drifting
+  // across it all in four directions.
+  std::mt19937_64 random(3);
+  std::uniform_real_distribution<double> x(-2, 14), y(-4, 8);
+  std::string agents;
+  for (int k = 0; k < 150; ++k)
+    agents += "  - {agent: a" + std::to_string(k) + ", BEHAVIOR: d" + std::to_string(k % 4) +
+              ", INITIAL: {x: " + Value::format_number(x(random)) + ", y: " + Value::format_number(y(random)) + "}}\n";
+  const std::string yaml = R"(WORLD:
+  TIME_STEP: 0.1
+  MAP:
+    nodes: {a: [0, 0], b: [5, 1], c: [9, -2], d: [3, 6], e: [8, 5], f: [12, 3]}
+    arcs: [[a, b], [b, c], [a, d], [b, d], [b, e], [c, f], [e, f], [d, e], [c, e]]
+  BEHAVIORS:
+  - {name: d0, states: [x, y], control_commands: [], DYNAMIC_MAP: {x: '0.3', y: '0.1'}}
+  - {name: d1, states: [x, y], control_commands: [], DYNAMIC_MAP: {x: '-0.2', y: '0.25'}}
+  - {name: d2, states: [x, y], control_commands: [], DYNAMIC_MAP: {x: '0.05', y: '-0.3'}}
+  - {name: d3, states: [x, y], control_commands: [], DYNAMIC_MAP: {x: '-0.25', y: '-0.15'}}
+  AGENTS:
+)" + agents + "  WORLD_PLUGINS:\n  - plugin: traffic_map\n    lane: 0.5\n";
+  const Outcome o = run(parse_world(yaml, "irregular.yaml", {}), 20, {.referee = true, .lane = 0.5});
+  expect_referee_agrees(o, 0.1);
+  std::cout << "150 robots drifting over an irregular map: " << o.conflicts << " conflicts, " << o.nodes_visited << " nodes visited, "
+            << o.off_map << " robot-s off the map\n";
+  EXPECT_GT(o.conflicts, 100);
+  EXPECT_GT(o.nodes_visited, 10);
+  EXPECT_GT(o.off_map, 100);
+}
+
+TEST(TrafficMap, DrawsTheMapAndColoursWhatIsOccupiedConflictsInRed) {
+  const WorldConfig world = parse_world(row_of_three(""), "row.yaml", {});
+  PluginLoader plugins({ASCARI_PLUGIN_DIR});
+  Engine engine(world, plugins, 1);
+  for (int k = 0; k <= 20; ++k) engine.step();  // the update of step 20: p and u at x = 1.05, with q on n0-n1
+  const Drawings* drawings = engine.drawings(world.agents.size());
+  ASSERT_NE(drawings, nullptr);
+  ASSERT_EQ(drawings->layers().size(), 2u);
+  const Drawing& map = drawings->layers()[0];
+  EXPECT_EQ(map.name(), "traffic map");
+  EXPECT_EQ(map.shapes().size(), 2u + 3 + 3) << "two arcs, three node discs and their names";
+  const Drawing& occupancy = drawings->layers()[1];
+  EXPECT_EQ(occupancy.name(), "occupancy");
+  // By resource, nodes first: n2 under r alone (r's colour, the third of the palette
+  // traffic_control draws claims with), then n0-n1 in conflict, red, with the robots' names.
+  ASSERT_EQ(occupancy.shapes().size(), 3u);
+  const Shape& n2 = occupancy.shapes()[0];
+  EXPECT_EQ(n2.kind, Shape::Kind::circle);
+  EXPECT_EQ(n2.points.at(0), (Point{8, 0}));
+  EXPECT_EQ(n2.color, (Color{44, 160, 44, 110}));
+  const Shape& arc = occupancy.shapes()[1];
+  EXPECT_EQ(arc.kind, Shape::Kind::polyline);
+  EXPECT_EQ(arc.color, (Color{255, 0, 0, 160}));
+  EXPECT_EQ(arc.size, 10);
+  EXPECT_EQ(occupancy.shapes()[2].text, "p, q, u");
+  const std::uint64_t revision = occupancy.revision();
+  engine.step();
+  engine.step();
+  EXPECT_EQ(occupancy.revision(), revision) << "redrawn only when what is occupied changes";
+}
+
+TEST(TrafficMap, BadMapsAndParametersAreRefusedAtTheirPlace) {
+  const auto expect_failure = [](const std::string& yaml, const std::string& expected) {
+    const std::string message = failure(yaml);
+    EXPECT_EQ(message, expected);
+  };
+  EXPECT_EQ(failure(row_of_three("    lane: 0.2\n    agents: [p, q]\n")), "") << "the good one runs";
+  expect_failure(row_of_three("", "{nodes: {n0: [0, 0], n1: [4, 0]}, arcs: [[n0, x]]}"),
+                 "world plugin 'traffic_map', step 0: failed in init: traffic.yaml:4:54: MAP arcs: unknown node 'x' (MAP nodes: n0, n1)");
+  expect_failure(row_of_three("", "{nodes: {n0: [0, 0], n1: [4, 4], n2: [4, 0], n3: [0, 4]}, arcs: [[n0, n1], [n2, n3]]}"),
+                 "world plugin 'traffic_map', step 0: failed in init: traffic.yaml:4:83: MAP arcs: arc n2-n3 crosses arc n0-n1: robots on "
+                 "both would meet where they cross; put a node there");
+  std::string no_map = row_of_three("");
+  no_map.erase(no_map.find("  MAP"), no_map.find("  BEHAVIORS") - no_map.find("  MAP"));
+  EXPECT_EQ(failure(no_map).rfind("world plugin 'traffic_map', step 0: failed in init: traffic_map needs the world variable MAP", 0), 0u)
+      << failure(no_map);
+  expect_failure(row_of_three("    lanes: 0.2\n"),
+                 "world plugin 'traffic_map', step 0: failed in init: traffic.yaml:16:12: traffic_map: unknown parameter 'lanes' (expected "
+                 "lane and agents)");
+  expect_failure(row_of_three("    lane: 0\n"),
+                 "world plugin 'traffic_map', step 0: failed in init: traffic.yaml:16:11: lane must be between 1e-09 and 1e+06, got 0");
+  expect_failure(row_of_three("    lane: 0.6\n"),
+                 "world plugin 'traffic_map', step 0: failed in init: traffic.yaml:16:11: lane must be at most the MAP radius (0.5 m), "
+                 "got 0.6: wider lanes would overlap beyond the node discs");
+  expect_failure(row_of_three("    agents: p\n"),
+                 "world plugin 'traffic_map', step 0: failed in init: traffic.yaml:16:13: expected a list");
+  expect_failure(row_of_three("    agents: [p, z]\n"),
+                 "world plugin 'traffic_map', step 0: failed in init: traffic.yaml:16:17: agents: no agent 'z' in the world");
+  // q, r and s with states x and w: not robots on the map, unless named.
+  const auto without_y = [](std::string yaml) {
+    for (const std::string& from : {std::string("states: [x, y], control_commands: [], DYNAMIC_MAP: {x: '0', y: '0'}"),
+                                    std::string("y: 0.2}"), std::string("y: 0}}\n  - {agent: s"), std::string("y: 2}")}) {
+      std::string to = from;
+      to.replace(to.find('y'), 1, "w");
+      if (to.find("y: '0'") != std::string::npos) to.replace(to.find("y: '0'"), 1, "w");
+      yaml.replace(yaml.find(from), from.size(), to);
+    }
+    return yaml;
+  };
+  const Outcome pu = run(parse_world(without_y(row_of_three("")), "row.yaml", {}), 10);
+  EXPECT_EQ(pu.conflicts, 5) << "p and u only";
+  expect_failure(without_y(row_of_three("    agents: [p, q]\n")),
+                 "world plugin 'traffic_map', step 0: failed in update: traffic.yaml:16:17: agents: agent 'q' has no states x and y");
+  expect_failure(row_of_three("    agents: [p, p]\n"),
+                 "world plugin 'traffic_map', step 0: failed in init: traffic.yaml:16:17: agents: 'p' is listed twice");
+}
+
 TEST(TrafficControl, WithoutTheLocksRobotsCollideAndTheCounterSeesIt) {
   Scenario s;
   s.protocol = "none";
-  std::size_t conflicts = 0;
+  double conflicts = 0, conflict_time = 0;
+  std::size_t counted = 0;
   double closest = 1e9;
   for (unsigned seed = 1; seed <= 3; ++seed) {
     s.seed = seed;
-    const Outcome o = run(s);
+    const Outcome o = run(s, {.referee = true, .lane = std::nullopt});
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    expect_referee_agrees(o, 0.1);
     conflicts += o.conflicts;
+    conflict_time += o.conflict_time;
+    counted += o.referee->conflicts;
     closest = std::min(closest, o.closest);
   }
-  std::cout << "without the locks, 3 seeds: " << conflicts << " (step, pair) conflicts, closest " << closest << " m\n";
-  EXPECT_GT(conflicts, 0u);
+  std::cout << "without the locks, 3 seeds: traffic_map.conflicts " << conflicts << " (the test's own count: " << counted
+            << "), conflict_time " << conflict_time << " s, closest " << closest << " m\n";
+  EXPECT_GT(conflicts, 0);
+  EXPECT_GT(counted, 0u);
   EXPECT_LT(closest, safety_distance);
 }
 
@@ -396,8 +570,8 @@ void expect_safe_everywhere(Grid grid, int robots, unsigned seeds, double durati
         const Outcome o = run(s);
         const std::string where = "seed " + std::to_string(seed) + ", drop " + Value::format_number(drop) + ", range " +
                                   (range ? Value::format_number(*range) : "infinite");
-        EXPECT_EQ(o.conflicts, 0u) << where;
-        EXPECT_EQ(o.off_map, 0u) << where;
+        EXPECT_EQ(o.conflicts, 0) << where;
+        EXPECT_EQ(o.off_map, 0) << where;
         EXPECT_GT(o.closest, safety_distance) << where;
         if (!range && drop == 0) {
           EXPECT_GT(o.goals, 0) << where << ": with ideal communication robots get somewhere";
@@ -426,7 +600,7 @@ TEST(TrafficControl, NoConflictWhenMessagesAreDelayedAndReordered) {
     s.robots = 6;
     s.more_channels = "  - plugin: delay\n    mean: 0.3\n    jitter: 0.3\n";  // 0 to 0.6 s: claims overtake each other
     const Outcome o = run(s);
-    EXPECT_EQ(o.conflicts, 0u) << "seed " << seed;
+    EXPECT_EQ(o.conflicts, 0) << "seed " << seed;
     EXPECT_GT(o.closest, safety_distance) << "seed " << seed;
     EXPECT_GT(o.goals, 0) << "seed " << seed;
   }
@@ -445,18 +619,38 @@ TEST(TrafficControl, ASwapOnALaneDeadlocksAndIsReportedNotHidden) {
      deadlock_after: 10}
   - {agent: r1, BEHAVIOR: unicycle, CONTROLLER: traffic_control, INITIAL: {x: 8, y: 0, theta: 0}, start: n2, goals: [n0],
      deadlock_after: 10}
-)";
+)" + traffic_map;
   const Outcome o = run(parse_world(yaml, "lane.yaml", {}), 30);
-  EXPECT_EQ(o.conflicts, 0u);
+  EXPECT_EQ(o.conflicts, 0);
   EXPECT_EQ(o.goals, 0);
   EXPECT_GE(o.deadlocks, 1);
 }
 
 TEST(TrafficControl, TheBundledConfigRunsWithoutConflicts) {
   const Outcome o = run(load_world_file(std::string(ASCARI_TEST_DATA_DIR) + "/../configs/traffic-control.yaml"), 60);
-  EXPECT_EQ(o.conflicts, 0u);
+  EXPECT_EQ(o.conflicts, 0);
+  EXPECT_EQ(o.off_map, 0);
   EXPECT_GT(o.closest, safety_distance);
   EXPECT_GT(o.goals, 0);
+  EXPECT_GE(o.nodes_visited, o.goals) << "a goal reached is a node visited";
+}
+
+TEST(TrafficControl, TheBundledConfigReportsTheWorldMetricsAndRunsAlikeInAgentProcesses) {
+  const std::string config = std::string(ASCARI_TEST_DATA_DIR) + "/../configs/traffic-control.yaml";
+  const std::string stats = test::temp_path("traffic-stats.json");
+  const std::string threads = test::temp_path("traffic-threads.csv"), processes = test::temp_path("traffic-processes.csv");
+  const test::ProcessResult t = test::run({ASCARI_BIN_DIR "/ascari-server", config, "--stats", stats, "--record", threads});
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("\nmetric traffic_map.conflicts: 0\n"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("\nmetric traffic_map.off_map: 0\n"), std::string::npos) << t.out;
+  const nlohmann::json j = nlohmann::json::parse(test::read_file(stats));
+  EXPECT_EQ(j["metrics"]["traffic_map.conflicts"], 0);
+  EXPECT_EQ(j["metrics"]["traffic_map.conflict_time"], 0);
+  EXPECT_GT(j["metrics"]["traffic_map.nodes_visited"].get<double>(), 0);
+  const test::ProcessResult p =
+      test::run({ASCARI_BIN_DIR "/ascari-launch", config, "--quiet", "--record", processes, "--process-agents", "all"});
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  EXPECT_EQ(test::read_file(threads), test::read_file(processes)) << "every robot in its own process: the same run";
 }
 
 TEST(TrafficControl, TheSameSeedGivesTheSameRun) {
@@ -478,7 +672,7 @@ std::string two_robots(const std::string& map, const std::string& r0, const std:
   - {name: unicycle, states: [x, y, theta], control_commands: [v, w], DYNAMIC_MAP: {x: 'v*cos(theta)', y: 'v*sin(theta)', theta: 'w'}}
   AGENTS:
   - {agent: r0, BEHAVIOR: unicycle, CONTROLLER: traffic_control, )" + r0 + R"(}
-  - {agent: r1, BEHAVIOR: unicycle, CONTROLLER: traffic_control, )" + r1 + "}\n";
+  - {agent: r1, BEHAVIOR: unicycle, CONTROLLER: traffic_control, )" + r1 + "}\n" + traffic_map;
 }
 
 const std::string square = "{nodes: {a: [0, 0], b: [4, 0], c: [4, 4], d: [0, 4]}, arcs: [[a, b], [b, c], [c, d]]}";
@@ -492,9 +686,9 @@ TEST(TrafficControl, CountedAgentsNameTheirNodesByIndex) {
   std::string yaml = two_robots("{nodes: {a: [0, 0], b: [4, 0], c: [4, 4], d: [0, 4]}, arcs: [[a, b], [b, c], [c, d], [d, a]]}", "", "");
   yaml.erase(yaml.find("  - {agent: r0"));
   yaml += "  - {agent: r, COUNT: 2, BEHAVIOR: unicycle, CONTROLLER: traffic_control, INITIAL: {x: '4*i', y: '4*i', theta: 0},"
-          " start: '2*i', goals: ['2 - 2*i'], deadlock_after: 60}\n";
+          " start: '2*i', goals: ['2 - 2*i'], deadlock_after: 60}\n" + traffic_map;
   const Outcome o = run(parse_world(yaml, "count.yaml", {}), 60);
-  EXPECT_EQ(o.conflicts, 0u);
+  EXPECT_EQ(o.conflicts, 0);
   EXPECT_EQ(o.goals, 2);
 }
 

@@ -21,23 +21,24 @@ wire::Publication over_the_wire(const wire::Publication& p) {
 }  // namespace
 
 TEST(Publication, OnlyWhatChangedIsSentAndTheCopyMatches) {
-  Drawings drawings;
-  Metrics metrics;
+  Publisher law;
+  Drawings& drawings = law.drawings();
+  Metrics& metrics = law.metrics();
   PublicationTracker tracker;
-  PublishedCopy copy;
+  Publisher copy;
   wire::Publication p;
 
   drawings.layer("map").line({0, 0}, {1, 1}).text({0, 0}, "A");
   drawings.layer("target").point({2, 2});
   metrics.set("goals", 1);
   metrics.sample("error", 0.1, 5);
-  tracker.collect(drawings, metrics, p);
+  tracker.collect(law, p);
   EXPECT_EQ(p.layers.size(), 2u);
   EXPECT_EQ(p.values.size(), 1u);
   ASSERT_EQ(p.series.size(), 1u);
   apply(over_the_wire(p), copy);
 
-  tracker.collect(drawings, metrics, p);
+  tracker.collect(law, p);
   EXPECT_TRUE(p.empty()) << "nothing changed, nothing sent";
 
   drawings.layer("target").clear();
@@ -46,7 +47,7 @@ TEST(Publication, OnlyWhatChangedIsSentAndTheCopyMatches) {
   metrics.set("other", 0);
   metrics.sample("error", 0.2, 4);
   metrics.sample("error", 0.3, 2);
-  tracker.collect(drawings, metrics, p);
+  tracker.collect(law, p);
   ASSERT_EQ(p.layers.size(), 1u);
   EXPECT_EQ(p.layers[0].name, "target");
   EXPECT_EQ(p.values.size(), 2u);
@@ -54,18 +55,18 @@ TEST(Publication, OnlyWhatChangedIsSentAndTheCopyMatches) {
   EXPECT_EQ(p.series[0].samples.size(), 2u) << "the new samples only";
   apply(over_the_wire(p), copy);
 
-  ASSERT_EQ(copy.drawings.layers().size(), 2u);
+  ASSERT_EQ(copy.drawings().layers().size(), 2u);
   for (std::size_t k = 0; k < 2; ++k) {
-    EXPECT_EQ(copy.drawings.layers()[k].name(), drawings.layers()[k].name());
-    EXPECT_EQ(copy.drawings.layers()[k].shapes(), drawings.layers()[k].shapes());
+    EXPECT_EQ(copy.drawings().layers()[k].name(), drawings.layers()[k].name());
+    EXPECT_EQ(copy.drawings().layers()[k].shapes(), drawings.layers()[k].shapes());
   }
-  EXPECT_EQ(copy.metrics.values(), metrics.values());
-  ASSERT_EQ(copy.metrics.series().size(), 1u);
-  EXPECT_EQ(copy.metrics.series()[0].samples, metrics.series()[0].samples);
+  EXPECT_EQ(copy.metrics().values(), metrics.values());
+  ASSERT_EQ(copy.metrics().series().size(), 1u);
+  EXPECT_EQ(copy.metrics().series()[0].samples, metrics.series()[0].samples);
 }
 
 TEST(Publication, MalformedShapesAndNamesAreRefused) {
-  PublishedCopy copy;
+  Publisher copy;
   wire::Publication bad_shape;
   bad_shape.layers.push_back({"x", {Shape{Shape::Kind::circle, {}, {}, 1, 1, false, {}}}});
   EXPECT_THROW(apply(bad_shape, copy), wire::ProtocolError);

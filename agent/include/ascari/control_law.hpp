@@ -4,10 +4,9 @@
 // binary runs inside the server, in its own agent process, and on a real robot.
 #pragma once
 
-#include <ascari/drawing.hpp>
 #include <ascari/message_port.hpp>
-#include <ascari/metrics.hpp>
 #include <ascari/plugin.hpp>
+#include <ascari/publisher.hpp>
 #include <ascari/value.hpp>
 
 #include <cstdint>
@@ -38,7 +37,8 @@ inline std::size_t index_of(const std::vector<std::string>& names, std::string_v
 }  // namespace detail
 
 // What a control law learns once, in init(): who it is and how it is configured.
-class AgentSetup : public Communicator {
+// Drawings and metrics: see ascari/publisher.hpp.
+class AgentSetup : public Communicator, public Publisher {
 public:
   virtual ~AgentSetup() = default;
   virtual const std::string& name() const = 0;
@@ -61,18 +61,6 @@ public:
   CommandId command(std::string_view name) const {
     return {detail::index_of(command_names(), name, "control command", this->name())};
   }
-
-  // Shapes in world coordinates that viewers draw over the world (see ascari/drawing.hpp).
-  Drawings& drawings() { return drawings_; }
-  const Drawings& drawings() const { return drawings_; }
-
-  // Figures about the run for --stats and ascari-sweep (see ascari/metrics.hpp).
-  Metrics& metrics() { return metrics_; }
-  const Metrics& metrics() const { return metrics_; }
-
-private:
-  Drawings drawings_;
-  Metrics metrics_;
 };
 
 // What a control law sees at each control step: time, sensors, actuators.

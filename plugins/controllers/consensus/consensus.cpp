@@ -16,6 +16,9 @@
 //
 // When the behaviour has a control command named consensus_value, the current value is
 // written there at every control step (records and tests read it). Other commands stay 0.
+// Metrics: `value` (the agent's latest: over the agents, max - min is the consensus error at
+// the end of the run, and `mean` the value agreed on) and the series `value` (one sample per
+// update) for the error over time.
 #include <ascari/neighbours.hpp>
 #include <ascari/periodic.hpp>
 #include <ascari/transceiver.hpp>
@@ -41,6 +44,7 @@ public:
   }
 
   void init(ascari::AgentSetup& agent) override {
+    agent_ = &agent;
     const ascari::Parameters& p = agent.parameters();
     initial_ = p.get("value", 0.0);
     epsilon_ = p.number_in("epsilon", 0.1, 1e-12, 1e12);
@@ -61,6 +65,8 @@ public:
       x_ += epsilon_ * pull;
       heard_.clear();
       channel_->send(x_);
+      agent_->metrics().set("value", x_);
+      agent_->metrics().sample("value", step.time(), x_);
     }
     if (value_out_) step.command(*value_out_, x_);
   }
@@ -73,6 +79,7 @@ public:
   void destroy() override {}
 
 private:
+  ascari::AgentSetup* agent_ = nullptr;
   double initial_ = 0, epsilon_ = 0.1;
   ascari::Periodic update_;
   double x_ = 0;

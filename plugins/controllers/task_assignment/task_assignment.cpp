@@ -371,8 +371,8 @@ private:
     const int task = static_cast<int>(k);
     if (world_seen_) {
       const TaskState& s = world_.tasks[k];
-      return s.task_phase() == TaskPhase::serving && s.by >= 0 && s.by != static_cast<std::int32_t>(id_) &&
-             world_.claims[static_cast<std::size_t>(s.by)] == task;
+      const auto by = static_cast<std::size_t>(s.by);
+      return s.task_phase() == TaskPhase::serving && s.by >= 0 && by != id_ && by < world_.claims.size() && world_.claims[by] == task;
     }
     const bool mine = claim_ == task && serving_since_ >= 0;
     for (std::size_t j = 0; j < robots_.size(); ++j) {

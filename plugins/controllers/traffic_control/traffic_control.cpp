@@ -39,6 +39,7 @@
 // Metrics: goals_reached, wait_time (s waiting at a node for a grant), deadlocks, replans,
 // and completion_time (when the last goal is reached; never with loop).
 #include "resource_locks.hpp"
+#include "traffic/palette.hpp"
 #include "traffic/traffic_map.hpp"
 
 #include <ascari/periodic.hpp>
@@ -67,16 +68,6 @@ using ascari::traffic::TrafficMap;
 // stays on the lane of the arc it holds.
 constexpr double max_heading_error = 0.25;
 
-constexpr std::array<ascari::Color, 10> palette = {{{31, 119, 180, 255},
-                                                    {255, 127, 14, 255},
-                                                    {44, 160, 44, 255},
-                                                    {214, 39, 40, 255},
-                                                    {148, 103, 189, 255},
-                                                    {140, 86, 75, 255},
-                                                    {227, 119, 194, 255},
-                                                    {127, 127, 127, 255},
-                                                    {188, 189, 34, 255},
-                                                    {23, 190, 207, 255}}};
 
 double wrap(double angle) { return angle - 2.0 * std::numbers::pi * std::nearbyint(angle / (2.0 * std::numbers::pi)); }
 
@@ -155,7 +146,7 @@ public:
 
     agents_ = &agent.agents();
     self_ = static_cast<std::uint32_t>(std::find(agents_->begin(), agents_->end(), agent.name()) - agents_->begin());
-    colour_ = palette[self_ % palette.size()];
+    colour_ = ascari::traffic::robot_colour(self_);
     seed_ = agent.seed();
     control_period_ = agent.control_period();
     channel_ = std::make_unique<ascari::Transceiver<std::vector<Claims>>>(agent, "traffic");

@@ -105,13 +105,13 @@ public:
 
   void update(const ascari::AgentStates& states) override {
     const double t = states.time;
-    const std::size_t n = world_->agents().size();
-    if (states.agents.size() != n)
-      throw std::runtime_error("the world has " + std::to_string(states.agents.size()) + " agents, " + std::to_string(n) + " at init");
     if (claims_) hear_claims();
     watch(states, t);
     judge(t);
-    const bool changed = board_.tasks != sent_.tasks || board_.claims != sent_.claims;
+    // A value that runs down is not news: the robots work it out from TASKS.
+    const bool changed = board_.claims != sent_.claims ||
+                         !std::equal(board_.tasks.begin(), board_.tasks.end(), sent_.tasks.begin(), sent_.tasks.end(),
+                                     [](const TaskState& a, const TaskState& b) { return a.phase == b.phase && a.by == b.by && a.since == b.since; });
     const bool due = publish_.due(t);
     if (changed || due || period_ == 0) {
       board_.time = t;
@@ -210,6 +210,7 @@ private:
       const std::size_t at = j * m + k;
       if ((inside_since_[at] >= 0 && full_[at]) || last_full_exit_[at] > since) ++doubles_;
     }
+    report_metrics();
   }
 
   void judge(double t) {

@@ -15,19 +15,19 @@
 //
 //   WORLD_PLUGINS:
 //   - plugin: traffic_map
-//     lane: 0.3          # m; default 0.6 * MAP radius
+//     lane: 0.3          # m, at most the MAP radius; default 0.6 * MAP radius
 //     agents: [r0, r1]   # default: every agent with states x and y
 //
 // Layers: "traffic map" (arcs, node discs and names, drawn once) and "occupancy" (each occupied
 // node or arc in the colour of the robot on it, as traffic_control colours its claims;
 // conflicts in red, with the robots' names).
 #include "occupancy.hpp"
+#include "traffic/palette.hpp"
 
 #include <ascari/world_plugin.hpp>
 
 #include <algorithm>
 #include <array>
-#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
@@ -35,21 +35,9 @@
 
 namespace {
 
-using ascari::traffic::MapNode;
 using ascari::traffic::Resource;
 using ascari::traffic::TrafficMap;
 
-// traffic_control's palette, by agent index: a robot's occupancy has the colour of its claims.
-constexpr std::array<ascari::Color, 10> palette = {{{31, 119, 180, 255},
-                                                    {255, 127, 14, 255},
-                                                    {44, 160, 44, 255},
-                                                    {214, 39, 40, 255},
-                                                    {148, 103, 189, 255},
-                                                    {140, 86, 75, 255},
-                                                    {227, 119, 194, 255},
-                                                    {127, 127, 127, 255},
-                                                    {188, 189, 34, 255},
-                                                    {23, 190, 207, 255}}};
 constexpr ascari::Color conflict_red{255, 0, 0, 255};
 constexpr ascari::Color map_grey{150, 150, 150, 255};
 
@@ -60,8 +48,8 @@ public:
             "1.0",
             "The traffic graph of the world's MAP, drawn for viewers; from the robots' true states at every control step, the "
             "node and arc each occupies and the ground truth: conflicts, conflict_time, off_map, nodes_visited. Publishes nothing.",
-            {{"lane", "0.6*radius", "m from an arc within which a robot off every node is on that arc (else off the map)"},
-             {"agents", "every agent with x and y", "the agents that drive on the map"}}};
+            {{"lane", "0.6*radius", "m from an arc within which a robot off every node is on it, else off the map (<= MAP radius)"},
+             {"agents", "all", "the agents that drive on the map (all: every agent with states x and y)"}}};
   }
 
   void init(ascari::WorldSetup& world) override {
@@ -75,8 +63,22 @@ public:
                                    "arcs: [[NAME, NAME], ...]} (docs/examples/traffic-control.md)");
     map_ = std::make_unique<TrafficMap>(TrafficMap::from(*map));
     lane_ = p.number_in("lane", 0.6 * map_->radius(), 1e-9, 1e6);
-    agents_ = p.find("agents");
-    if (agents_) agents_->as_list();  // a list, or the error at its place now
+    // Wider than a node disc, the lanes of two arcs from one node would overlap beyond the disc
+    // by whole areas, each point there as near one arc as the other.
+    if (lane_ > map_->radius())
+      p.find("lane")->fail("lane must be at most the MAP radius (" + ascari::Value::format_number(map_->radius()) + " m), got " +
+                           ascari::Value::format_number(lane_) + ": wider lanes would overlap beyond the node discs");
+    if (const ascari::Value* agents = p.find("agents")) {
+      for (const ascari::Value& name : agents->as_list()) {
+        const std::vector<std::string>& names = world.agents();
+        const auto at = std::find(names.begin(), names.end(), name.as_string());
+        if (at == names.end()) name.fail("agents: no agent '" + name.as_string() + "' in the world");
+        const auto i = static_cast<std::size_t>(at - names.begin());
+        if (std::find(robots_.begin(), robots_.end(), i) != robots_.end()) name.fail("agents: '" + name.as_string() + "' is listed twice");
+        robots_.push_back(i);
+        named_.push_back(&name);
+      }
+    }
     period_ = world.control_period();
     draw_map(world.drawings().layer("traffic map"));
     occupancy_layer_ = &world.drawings().layer("occupancy");
@@ -102,27 +104,18 @@ public:
   }
 
 private:
-  // At the first update, when the agents' state names are known: the robots are the agents
-  // named in `agents`, each of which must have states x and y, or every agent that has them.
+  // At the first update, when the agents' state names are known: the robots named in `agents`
+  // must have states x and y; without `agents`, the robots are every agent that has them.
   void begin(const ascari::AgentStates& states) {
-    const std::vector<std::string>& names = world_->agents();
     const auto has_xy = [&](std::size_t i) {
       const std::vector<std::string>* s = states.agents[i].state_names;
       return s && std::find(s->begin(), s->end(), "x") != s->end() && std::find(s->begin(), s->end(), "y") != s->end();
     };
-    if (agents_) {
-      for (const ascari::Value& name : agents_->as_list()) {
-        const auto at = std::find(names.begin(), names.end(), name.as_string());
-        if (at == names.end()) name.fail("agents: no agent '" + name.as_string() + "' in the world");
-        const auto i = static_cast<std::size_t>(at - names.begin());
-        if (!has_xy(i)) name.fail("agents: agent '" + name.as_string() + "' has no states x and y");
-        if (std::find(robots_.begin(), robots_.end(), i) != robots_.end()) name.fail("agents: '" + name.as_string() + "' is listed twice");
-        robots_.push_back(i);
-      }
-    } else {
-      for (std::size_t i = 0; i < names.size(); ++i)
+    for (std::size_t k = 0; k < named_.size(); ++k)
+      if (!has_xy(robots_[k])) named_[k]->fail("agents: agent '" + named_[k]->as_string() + "' has no states x and y");
+    if (named_.empty())
+      for (std::size_t i = 0; i < states.agents.size(); ++i)
         if (has_xy(i)) robots_.push_back(i);
-    }
     occupancy_ = std::make_unique<ascari::traffic::Occupancy>(*map_, lane_, robots_.size(), period_);
     positions_.resize(robots_.size());
     drawn_.assign(robots_.size(), std::nullopt);
@@ -159,7 +152,7 @@ private:
       while (end < on.size() && on[end].first == on[begin].first) ++end;
       const Resource r = on[begin].first;
       const bool conflict = end - begin > 1;
-      const ascari::Color c = conflict ? conflict_red : palette[robots_[on[begin].second] % palette.size()];
+      const ascari::Color c = conflict ? conflict_red : ascari::traffic::robot_colour(robots_[on[begin].second]);
       ascari::Point label;
       if (r < map_->nodes().size()) {
         occupancy_layer_->circle(at(r), map_->radius(), {c.r, c.g, c.b, 110}, true, 2);
@@ -181,8 +174,8 @@ private:
   std::unique_ptr<TrafficMap> map_;
   std::unique_ptr<ascari::traffic::Occupancy> occupancy_;
   double lane_ = 0.3;
-  const ascari::Value* agents_ = nullptr;  // the parameter, or null
-  std::vector<std::size_t> robots_;       // agent indices of the robots watched
+  std::vector<std::size_t> robots_;          // agent indices of the robots watched
+  std::vector<const ascari::Value*> named_;  // their names in `agents`, if given
   double period_ = 0.1;
   std::vector<ascari::Point> positions_;
   std::vector<std::optional<Resource>> drawn_;

@@ -29,11 +29,10 @@
 // named "world/PLUGIN" (Message<T>::sender_id N + k for the k-th world plugin, N agents).
 #pragma once
 
-#include <ascari/drawing.hpp>
 #include <ascari/filter_module.hpp>
 #include <ascari/message_port.hpp>
-#include <ascari/metrics.hpp>
 #include <ascari/plugin.hpp>
+#include <ascari/publisher.hpp>
 #include <ascari/value.hpp>
 
 #include <cstdint>
@@ -42,8 +41,9 @@
 
 namespace ascari {
 
-// What a world plugin learns once, in init().
-class WorldSetup : public Communicator {
+// What a world plugin learns once, in init(). Its drawings and metrics (ascari/publisher.hpp):
+// metrics appear in --stats as `metrics.PLUGIN.NAME`.
+class WorldSetup : public Communicator, public Publisher {
 public:
   virtual ~WorldSetup() = default;
   // "world/PLUGIN": the sender name its messages carry.
@@ -57,16 +57,6 @@ public:
   virtual double control_period() const = 0;
   // A seed of its own, derived from the world SEED, for its random draws.
   virtual std::uint64_t seed() const = 0;
-
-  Drawings& drawings() { return drawings_; }
-  const Drawings& drawings() const { return drawings_; }
-  // Reported in --stats `metrics` under their own names (see ascari/metrics.hpp).
-  Metrics& metrics() { return metrics_; }
-  const Metrics& metrics() const { return metrics_; }
-
-private:
-  Drawings drawings_;
-  Metrics metrics_;
 };
 
 // Derive from this, give the class a static describe() (see plugin.hpp), export it with
