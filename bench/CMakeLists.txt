@@ -23,7 +23,14 @@ target_link_libraries(bench_lockstep_raw PRIVATE ascari_comm fmt::fmt)
 add_executable(bench_beacons bench_beacons.cpp)
 target_link_libraries(bench_beacons PRIVATE ascari_server fmt::fmt)
 target_compile_definitions(bench_beacons PRIVATE ASCARI_PLUGIN_DIR="${ASCARI_PLUGIN_OUTPUT_DIRECTORY}")
-add_dependencies(bench_beacons beacon range drop delay)
+add_dependencies(bench_beacons beacon range drop delay line_of_sight radio)
+
+# Channel stages (issue 5): ns per message and per (message, receiver) pair of each bundled
+# stage, through MessageRouter::route() with the plugins loaded by dlopen.
+add_executable(bench_channels bench_channels.cpp)
+target_link_libraries(bench_channels PRIVATE ascari_server fmt::fmt)
+target_compile_definitions(bench_channels PRIVATE ASCARI_PLUGIN_DIR="${ASCARI_PLUGIN_OUTPUT_DIRECTORY}")
+add_dependencies(bench_channels ideal range drop delay bandwidth burst_loss radio schedule line_of_sight)
 
 # The viewer: what painting one frame costs, by layer.
 add_executable(bench_render bench_render.cpp)

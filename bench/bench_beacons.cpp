@@ -7,13 +7,20 @@
 //            as part 10hz) the control laws at the beacons' rate, CONTROL_PERIOD 0.1
 //   startup  that world: seconds from config text to the first step done (parse_world +
 //            PluginLoader + Engine construction + one step), and each part
+//   los      (issue 5) the rtf world, offsets spread, with COMMUNICATION [range, line_of_sight,
+//            radio] and 200 walls at random in the square (OBSTACLES; centres and directions
+//            uniform, 50 m long, a fixed seed); radio with exponent 3.5, shadowing 6 dB, noise
+//            floor -80 dBm, sensitivity -85 dBm (the rest default), which lets about 73% of the
+//            in-range pairs through: real-time factor on 1 and 2 threads, and the same world
+//            with [range] only in the same run for reference
 //   cost     ns of wall time per delivered message (whole steps / deliveries) for N = 300,
 //            1000, 3000, 10000 at constant density (side 1 km * sqrt(N / 10000)), with
 //            [range] and with [range, drop 0.1, delay 0.05]; 1 thread. Also the messaging
 //            part alone: the same minus the step time of the world with silent beacons
 // Usage: bench_beacons [SECONDS per measurement, default 2] [RUNS, default 1] [PARTS, default
 //        rtf,startup,cost; for profiling, spreadT, syncT and silentT are only the offsets-spread,
-//        the all-in-one-step or the silent case of rtf on T = 1 or 2 threads, cost:N only
+//        the all-in-one-step or the silent case of rtf on T = 1 or 2 threads, losT only the
+//        [range, line_of_sight, radio] case of los on T threads, cost:N only
 //        [range] and chain:N only [range, drop, delay] at N = 300, 1000, 3000 or 10000]
 // With RUNS > 1 every run makes all its parts in turn, then the medians (min-max) over the
 // runs are printed. BENCH_WAIT_IDLE=1 waits before each run until the CPUs were >= 90% idle
@@ -29,6 +36,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -86,6 +94,35 @@ const std::string range_drop_delay = R"(  - plugin: range
   - plugin: delay
     mean: 0.05
 )";
+
+// Issue 5: range, then line_of_sight over `walls` walls at random in the square (centre and
+// direction uniform, length side / 20, from a fixed seed: splitmix64, not <random>, so that
+// the layout does not depend on the standard library), then a lossy radio.
+std::string range_los_radio(std::size_t walls, double side) {
+  std::string text = R"(  - plugin: range
+  - plugin: line_of_sight
+  - plugin: radio
+    exponent: 3.5
+    shadowing: 6
+    noise_floor: -80
+    sensitivity: -85
+  OBSTACLES:
+)";
+  std::uint64_t state = 0x5eed0000 + walls;
+  auto uniform = [&] {
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  };
+  const double half = side / 40;
+  for (std::size_t k = 0; k < walls; ++k) {
+    const double cx = side * uniform(), cy = side * uniform(), a = 2 * std::numbers::pi * uniform();
+    const double dx = half * std::cos(a), dy = half * std::sin(a);
+    text += fmt::format("  - {{wall: [[{:.3f}, {:.3f}], [{:.3f}, {:.3f}]]}}\n", cx - dx, cy - dy, cx + dx, cy + dy);
+  }
+  return text;
+}
 
 struct Rate {
   double rtf = 0;                // simulated seconds per wall second
@@ -234,6 +271,28 @@ void real_time(Figures& f, double seconds, const std::string* only_offset = null
   }
 }
 
+// Issue 5: [range, line_of_sight over 200 walls, radio], offsets spread; with [range] alone in
+// the same run for reference (not when only_threads, for profiling).
+void line_of_sight_radio(Figures& f, double seconds, unsigned only_threads = 0) {
+  const std::string text = beacon_world(10000, 1000, spread, range_los_radio(200, 1000));
+  for (unsigned threads : {1u, 2u}) {
+    if (only_threads && threads != only_threads) continue;
+    const Rate r = measure(text, threads, seconds);
+    const std::string name = fmt::format("10000 beacons, [range, line_of_sight 200 walls, radio], {} thread{}", threads,
+                                         threads == 1 ? "" : "s");
+    f.add(name + ": real-time factor (target >= 5x)", r.rtf, "{:.2f}x");
+    f.add(name + ": deliveries/s", r.deliveries_per_s / 1e6, "{:.3f} M/s");
+    f.add(name + ": time per step", r.us_per_step, "{:.0f} us");
+    f.add(name + ": deliveries per broadcast", r.deliveries_per_message, "{:.2f}");
+    if (only_threads) continue;
+    const Rate ref = measure(beacon_world(10000, 1000, spread, range_only), threads, seconds);
+    const std::string ref_name = fmt::format("10000 beacons, [range] (reference for the above), {} thread{}", threads, threads == 1 ? "" : "s");
+    f.add(ref_name + ": real-time factor", ref.rtf, "{:.2f}x");
+    f.add(ref_name + ": time per step", ref.us_per_step, "{:.0f} us");
+    f.add(ref_name + ": deliveries per broadcast", ref.deliveries_per_message, "{:.2f}");
+  }
+}
+
 // only: 0 for every N and both chains, else just that N with [range] (or with the longer chain
 // when only_chain). Besides the whole step
 // per delivery, the messaging part alone: the step time minus that of the same world with
@@ -283,10 +342,12 @@ int main(int argc, char** argv) {
     if (wants("rtf")) real_time(f, seconds);
     if (wants("rtf") || wants("10hz")) real_time_10hz(f, seconds);
     if (wants("cost")) cost(f, seconds);
+    if (wants("los")) line_of_sight_radio(f, seconds);
     for (unsigned threads : {1u, 2u}) {
       if (wants(fmt::format("spread{}", threads).c_str())) real_time(f, seconds, &spread, threads);
       if (wants(fmt::format("sync{}", threads).c_str())) real_time(f, seconds, &none, threads);
       if (wants(fmt::format("silent{}", threads).c_str())) real_time(f, seconds, &silent, threads);
+      if (wants(fmt::format("los{}", threads).c_str())) line_of_sight_radio(f, seconds, threads);
     }
     // cost:N and chain:N, only [range] or only [range, drop, delay] at that N (for profiling).
     for (std::size_t n : {300, 1000, 3000, 10000}) {

@@ -46,6 +46,7 @@ public:
   const Parameters& parameters() const override { return agent_->parameters; }
   const Parameters& world() const override { return world_->world; }
   const std::vector<std::string>& agents() const override { return world_->agent_names; }
+  const std::vector<Obstacle>& obstacles() const override { return world_->obstacles; }
   double control_period() const override { return world_->control_period(); }
   std::uint64_t seed() const override { return agent_->seed; }
   MessagePort& messages() override { return *port_; }

@@ -11,6 +11,10 @@ void to_frame(const IncomingMessage& message, const TopicDirectory& topics, wire
   out.type_name = topics.type_name(message.type_hash);
   out.sent_at = message.sent_at;
   out.delivered_at = message.delivered_at;
+  out.dx = message.reception.dx;
+  out.dy = message.reception.dy;
+  out.receiver_heading = message.reception.receiver_heading;
+  out.rssi = message.reception.rssi;
   out.bytes.assign(message.bytes.begin(), message.bytes.end());
 }
 
@@ -24,7 +28,8 @@ void from_frame(wire::Delivery&& delivery, TopicDirectory& topics, const AgentDi
   message->type_hash = delivery.type_hash;
   message->sent_at = delivery.sent_at;
   message->bytes = std::move(delivery.bytes);
-  inbox.add(std::move(message), delivery.delivered_at, agents);
+  inbox.add(std::move(message), delivery.delivered_at, agents,
+            {delivery.dx, delivery.dy, delivery.receiver_heading, delivery.rssi});
 }
 
 void to_frame(const OutgoingMessage& message, const TopicDirectory& topics, wire::Outgoing& out) {

@@ -19,6 +19,7 @@ void from_frame(wire::Outgoing& message, TopicDirectory& topics, OutgoingMessage
 // anything is interned, when a receiver is not an agent of the world.
 void from_frame(wire::DirectMessage& message, TopicDirectory& topics, const AgentDirectory& agents, OutgoingMessage& out);
 // One delivery to `receiver` as the datagram that carries it: addressed to that agent only.
+// The datagram has no reception fields: a real agent reads NaN for the offset, distance, bearing and RSSI.
 void to_frame(const IncomingMessage& message, std::uint32_t receiver, const TopicDirectory& topics, const AgentDirectory& agents,
               wire::DirectMessage& out);
 

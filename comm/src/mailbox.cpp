@@ -38,13 +38,14 @@ std::string_view TopicDirectory::type_name(std::uint64_t hash) const {
   return it != types_.end() ? std::string_view(it->second) : std::string_view("unknown type");
 }
 
-IncomingMessage incoming(const SharedMessage& message, double delivered_at, const AgentDirectory& agents) {
-  return {message.sender, agents.name(message.sender), message.sent_at, delivered_at, message.bytes, message.topic, message.type_hash};
+IncomingMessage incoming(const SharedMessage& message, double delivered_at, const AgentDirectory& agents, const Reception& reception) {
+  return {message.sender,   agents.name(message.sender), message.sent_at, delivered_at, message.bytes, message.topic,
+          message.type_hash, reception};
 }
 
-void InboxFiller::add(MessageOwner message, double delivered_at, const AgentDirectory& agents) {
+void InboxFiller::add(MessageOwner message, double delivered_at, const AgentDirectory& agents, const Reception& reception) {
   start_filling();
-  const IncomingMessage view = incoming(*message, delivered_at, agents);
+  const IncomingMessage view = incoming(*message, delivered_at, agents, reception);
   lists_[filling_].add(view, std::move(message));
 }
 

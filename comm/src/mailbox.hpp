@@ -84,8 +84,10 @@ private:
   std::vector<MessageOwner> owners_;
 };
 
-// How a receiver sees a message delivered at `delivered_at`.
-IncomingMessage incoming(const SharedMessage& message, double delivered_at, const AgentDirectory& agents);
+// How a receiver sees a message delivered at `delivered_at`, over a link it measured as
+// `reception` (unknown by default).
+IncomingMessage incoming(const SharedMessage& message, double delivered_at, const AgentDirectory& agents,
+                         const Reception& reception = {});
 
 // What an agent finds in its mailbox at a control step: a slice of a list its producer (the
 // router, an agent process) keeps unchanged until it fills the mailbox twice more.
@@ -132,7 +134,7 @@ struct Mailbox {
 // that what the port was handed at the last step is still there when it sorts it.
 class InboxFiller {
 public:
-  void add(MessageOwner message, double delivered_at, const AgentDirectory& agents);
+  void add(MessageOwner message, double delivered_at, const AgentDirectory& agents, const Reception& reception = {});
   // The mailbox's inbox becomes what was added since the last hand_over().
   void hand_over(Mailbox& mailbox);
 

@@ -87,6 +87,10 @@ void World::validate() const {
   for (const Agent& a : agents)
     check(a.behavior < behaviors.size(), "agent '" + a.name + "' has behaviour " + std::to_string(a.behavior) + " of " +
                                              std::to_string(behaviors.size()));
+  for (const Obstacle& o : obstacles) {
+    check(o.points.size() >= (o.closed ? 3u : 2u), "an obstacle of " + std::to_string(o.points.size()) + " points");
+    for (const Point& q : o.points) check(std::isfinite(q.x) && std::isfinite(q.y), "an obstacle with a non-finite point");
+  }
 }
 
 void Snapshot::validate(const World& world) const {

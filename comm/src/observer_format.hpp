@@ -8,6 +8,7 @@
 #include "frame_codec.hpp"
 
 #include <ascari/drawing.hpp>
+#include <ascari/obstacle.hpp>
 
 #include <cereal/archives/portable_binary.hpp>
 #include <cereal/types/common.hpp>  // the enums
@@ -111,6 +112,8 @@ struct Stage {
   }
 };
 
+using ascari::Obstacle;  // the world's OBSTACLES (ascari/obstacle.hpp)
+
 struct World {
   std::string config;  // the config file as the server was given it
   double time_step = 0;
@@ -121,6 +124,7 @@ struct World {
   std::vector<Agent> agents;
   std::vector<Stage> channel;   // the COMMUNICATION chain
   std::vector<Stage> world_plugins;  // WORLD_PLUGINS: drawing layers of agent index N + k are the k-th's
+  std::vector<Obstacle> obstacles;
   template <class Archive> void serialize(Archive& a) {
     wire::text(a, config);
     a(time_step, control_period, duration);
@@ -129,6 +133,7 @@ struct World {
     wire::list(a, agents);
     wire::list(a, channel);
     wire::list(a, world_plugins);
+    wire::list(a, obstacles);
   }
 
   // Where agent i's state and command start in a snapshot's flat vectors, and their sums.

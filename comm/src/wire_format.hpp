@@ -4,11 +4,13 @@
 
 #include <ascari/detail/byte_stream.hpp>
 #include <ascari/drawing.hpp>
+#include <ascari/obstacle.hpp>
 
 #include <cereal/cereal.hpp>
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <streambuf>
 #include <stdexcept>
@@ -149,7 +151,8 @@ struct Outgoing {
   }
 };
 
-// A message handed to an agent at a control step.
+// A message handed to an agent at a control step, with what the receiver learns of the link
+// (ascari::Reception: NaN when unknown).
 struct Delivery {
   std::uint32_t sender = 0;
   std::string topic;
@@ -157,6 +160,10 @@ struct Delivery {
   std::string type_name;
   double sent_at = 0;
   double delivered_at = 0;
+  double dx = std::numeric_limits<double>::quiet_NaN();  // m, world frame: sender less receiver
+  double dy = std::numeric_limits<double>::quiet_NaN();
+  double receiver_heading = std::numeric_limits<double>::quiet_NaN();  // rad
+  double rssi = std::numeric_limits<double>::quiet_NaN();              // dBm
   std::vector<std::uint8_t> bytes;
   template <class Archive> void serialize(Archive& a) {
     a(sender);
@@ -164,6 +171,7 @@ struct Delivery {
     a(type_hash);
     text(a, type_name);
     a(sent_at, delivered_at);
+    a(dx, dy, receiver_heading, rssi);
     list(a, bytes);
   }
 };
@@ -188,7 +196,7 @@ struct StepState {
   }
 };
 
-// What a control law published since its last step commands (see Publisher): the drawing
+// What a control law published since its last step commands (see PublicationTracker): the drawing
 // layers that changed, whole; the metric values that changed; the series samples added.
 struct DrawingLayer {
   std::string name;
@@ -315,5 +323,9 @@ template <class Archive> void serialize(Archive& a, Shape& s) {
   wire::list(a, s.points);
   a(s.color, s.size, s.radius, s.filled);
   wire::text(a, s.text);
+}
+template <class Archive> void serialize(Archive& a, Obstacle& o) {
+  wire::list(a, o.points);
+  a(o.closed);
 }
 }  // namespace ascari

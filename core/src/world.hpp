@@ -6,6 +6,7 @@
 #include "diagnostics.hpp"
 #include "expression.hpp"
 
+#include <ascari/obstacle.hpp>
 #include <ascari/value.hpp>
 
 #include <array>
@@ -50,14 +51,6 @@ struct AgentConfig {
   SourceLocation controller_where;
   Parameters parameters;
   std::uint64_t seed = 0;  // for the agent's control law
-  SourceLocation where;
-};
-
-// A static obstacle (OBSTACLES): a closed polygon, or an open chain of wall segments, in
-// world coordinates.
-struct Obstacle {
-  std::vector<std::array<double, 2>> points;
-  bool closed = false;  // polygon: the last point joins the first
   SourceLocation where;
 };
 

@@ -649,13 +649,12 @@ private:
         fail(item, "OBSTACLES: expected {polygon: [[x, y], ...]} or {wall: [[x, y], ...]}, got " + kind_of(item));
       Obstacle o;
       o.closed = of[0].key == "polygon";
-      o.where = at(item.Mark());
       const YAML::Node& list = of[0].value;
       if (!list.IsSequence()) fail(list, "OBSTACLES " + of[0].key + ": expected a list of points [x, y], got " + kind_of(list));
       for (const YAML::Node& point : list) {
         if (!point.IsSequence() || point.size() != 2) fail(point, "OBSTACLES " + of[0].key + ": expected a point [x, y], got " + kind_of(point));
-        const std::array<double, 2> xy{number(point[0], "OBSTACLES x"), number(point[1], "OBSTACLES y")};
-        if (!std::isfinite(xy[0]) || !std::isfinite(xy[1])) fail(point, "OBSTACLES " + of[0].key + ": a point must be finite");
+        const Point xy{number(point[0], "OBSTACLES x"), number(point[1], "OBSTACLES y")};
+        if (!std::isfinite(xy.x) || !std::isfinite(xy.y)) fail(point, "OBSTACLES " + of[0].key + ": a point must be finite");
         o.points.push_back(xy);
       }
       const std::size_t least = o.closed ? 3 : 2;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ascari {
 
@@ -10,6 +11,8 @@ std::size_t state_index(const std::vector<std::string>& names, const char* name)
   const auto it = std::find(names.begin(), names.end(), name);
   return it == names.end() ? names.size() : static_cast<std::size_t>(it - names.begin());
 }
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
 MessageRouter::MessageRouter(const WorldConfig& world, const StateDatabase& database, const AgentDirectory& agents,
@@ -21,7 +24,7 @@ MessageRouter::MessageRouter(const WorldConfig& world, const StateDatabase& data
     for (std::size_t k = 0; k + 1 < n + (o.closed ? 1 : 0); ++k) {
       const auto& a = o.points[k];
       const auto& b = o.points[(k + 1) % n];
-      walls_.push_back({a[0], a[1], b[0], b[1]});
+      walls_.push_back({a.x, a.y, b.x, b.y});
     }
   }
   for (std::size_t k = 0; k < chain_.size(); ++k) stats_.stages.push_back({chain_.name(k), 0, {}});
@@ -32,6 +35,7 @@ MessageRouter::MessageRouter(const WorldConfig& world, const StateDatabase& data
     v.radius = database.agent(i).area.radius;
     v.parameters = &database.agent(i).parameters;
     xy_.emplace_back(state_index(*v.state_names, "x"), state_index(*v.state_names, "y"));
+    theta_.push_back(static_cast<std::uint32_t>(state_index(*v.state_names, "theta")));
     if (!database.agent(i).simulated) {
       if (real_.empty()) real_.assign(database.size(), 0);
       real_[i] = 1;
@@ -123,7 +127,13 @@ void MessageRouter::drop(const MessageInfo& message, AgentId receiver, std::size
   ++known->second;
   if (keep_events_)
     events_.push_back({MessageEvent::Kind::dropped, message.id, message.sender, receiver, message.topic, message.type_name,
-                       message.bytes.size(), message.sent_step, message.sent_step, static_cast<int>(stage), known->first});
+                       message.bytes.size(), message.sent_step, message.sent_step, static_cast<int>(stage), known->first, {}});
+}
+
+Reception MessageRouter::reception(AgentId sender, AgentId receiver, double rssi) const {
+  const AgentView &s = views_[sender], &r = views_[receiver];
+  const std::size_t theta = theta_[receiver];
+  return {s.x - r.x, s.y - r.y, theta < r.state.size() ? r.state[theta] : Reception::unknown, rssi};
 }
 
 void MessageRouter::route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step,
@@ -155,7 +165,7 @@ void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_
                          sent_at, sent_step};
   if (keep_events_)
     events_.push_back({MessageEvent::Kind::sent, info.id, sender, sender, info.topic, info.type_name, info.bytes.size(), sent_step, sent_step, -1,
-                       {}});
+                       {}, {}});
 
   // Who is asked: a broadcast reaches whom the whole filter lets hear the sender (the others
   // are not drops); a directed message to an agent the filter excludes is a drop by the stage
@@ -166,10 +176,10 @@ void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_
   if (out.broadcast) {
     if (chain_.size() == 0 || tables_.back().hears_everyone(sender)) {
       for (AgentId r = 0; r < n; ++r)
-        if (r != sender) candidates_.push_back({r, 0.0, true});
+        if (r != sender) candidates_.push_back({r, true, 0.0, 0.0, nan});
     } else {
       for (AgentId r : tables_.back().receivers(sender))
-        if (r != sender) candidates_.push_back({r, 0.0, true});
+        if (r != sender) candidates_.push_back({r, true, 0.0, 0.0, nan});
     }
     if (from_real) std::erase_if(candidates_, [&](const Candidate& c) { return real_[c.receiver] != 0; });
   } else {
@@ -182,18 +192,19 @@ void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_
       if (excluded_by < chain_.size()) {
         drop(info, r, excluded_by, "filtered");
       } else {
-        candidates_.push_back({r, 0.0, true});
+        candidates_.push_back({r, true, 0.0, 0.0, nan});
       }
     }
   }
 
   // Every stage sees the message enter, even when nobody is left to hear it (a sender still
-  // transmits); Verdict::delay() is always the delay accumulated so far along the chain.
+  // transmits); Verdict::delay() and attenuation() are always what accumulated so far along
+  // the chain, for the whole message in receive() and for the receiver in forward().
   Verdict verdict;
   std::size_t alive = candidates_.size();
-  double message_delay = 0;
+  double message_delay = 0, message_attenuation = 0;
   for (std::size_t k = 0; k < chain_.size(); ++k) {
-    verdict.reset(message_delay);
+    verdict.reset(message_delay, message_attenuation);
     chain_.stage(k).receive(info, verdict);
     if (verdict.dropped()) {
       for (const Candidate& c : candidates_)
@@ -202,9 +213,12 @@ void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_
       break;
     }
     message_delay = verdict.delay();
+    message_attenuation = verdict.attenuation();
+    if (!std::isnan(verdict.rssi()))  // an RSSI for the whole message: every receiver's
+      for (Candidate& c : candidates_) c.rssi = verdict.rssi();
     for (Candidate& c : candidates_) {
       if (!c.alive) continue;
-      verdict.reset(message_delay + c.delay);
+      verdict.reset(message_delay + c.delay, message_attenuation + c.attenuation, c.rssi);
       chain_.stage(k).forward(info, c.receiver, verdict);
       if (verdict.dropped()) {
         c.alive = false;
@@ -212,6 +226,8 @@ void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_
         drop(info, c.receiver, k, verdict.reason());
       } else {
         c.delay = verdict.delay() - message_delay;
+        c.attenuation = verdict.attenuation() - message_attenuation;
+        c.rssi = verdict.rssi();
       }
     }
   }
@@ -221,7 +237,7 @@ void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_
     if (!c.alive) continue;
     const double total = c.delay + message_delay;
     const auto steps = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(std::max(0.0, total) / dt)));
-    schedule_.add(sent_step + steps, {c.receiver, stored, info.id});
+    schedule_.add(sent_step + steps, {c.receiver, stored, info.id, reception(sender, c.receiver, c.rssi)});
     ++stats_.in_flight;
   }
 }
@@ -237,7 +253,7 @@ void MessageRouter::publish(Outbox& outbox, AgentId sender, std::uint64_t sent_s
     stored->sent_at = sent_at;
     stored->sent_step = sent_step;
     stored->bytes.swap(out.bytes);
-    const auto deliver_to = [&](AgentId r) { schedule_.add(sent_step + 1, {r, stored, 0}); };
+    const auto deliver_to = [&](AgentId r) { schedule_.add(sent_step + 1, {r, stored, 0, {}}); };
     if (out.broadcast) {
       for (AgentId r = 0; r < n; ++r) deliver_to(r);
     } else {
@@ -268,7 +284,7 @@ void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step,
     stats_.delay_steps[step - m.sent_step] += 1;
     if (keep_events_)
       events_.push_back({MessageEvent::Kind::delivered, p.id, m.sender, p.receiver, topic_name(m.topic), type_name(m.type_hash),
-                         m.bytes.size(), m.sent_step, step, -1, {}});
+                         m.bytes.size(), m.sent_step, step, -1, {}, p.reception});
     due_.push_back(std::move(p));
   });
   filling_ ^= 1;
@@ -284,7 +300,7 @@ void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step,
   order_.resize(due_.size());
   for (std::uint32_t k = 0; k < due_.size(); ++k) order_[first_due_[due_[k].receiver]++] = k;
   for (std::uint32_t k : order_) {
-    const IncomingMessage view = incoming(*due_[k].message, time, *agents_);
+    const IncomingMessage view = incoming(*due_[k].message, time, *agents_, due_[k].reception);
     list.add(view, std::move(due_[k].message));
   }
   const std::span<const IncomingMessage> messages = list.messages();

@@ -2,6 +2,9 @@
 // outbox (in agent order, so the result is independent of threads and processes), updates
 // the channel chain's filter from the states, passes each message and receiver through the
 // stages, and schedules what survives; before each control step it hands out what is due.
+// Each delivery carries what its receiver learns of the link (Reception): the sender's offset
+// and the receiver's heading from the states the filter was updated from (those after the
+// sending step's integration, step k + 1), the RSSI a stage set for that receiver.
 // A real agent's message is offered to simulated agents only: real ones hear it straight from
 // the sender, so they are neither receivers nor drops of it here.
 #pragma once
@@ -63,6 +66,7 @@ struct MessageEvent {
   std::uint64_t step = 0;     // when it happened: the sending step, or the step a delivery became readable
   int stage = -1;             // dropped: the index of the stage in the chain
   std::string_view reason;    // dropped: valid for the whole run
+  Reception reception = {};   // delivered: what the receiver learnt of the link (offset, RSSI, ...)
 };
 
 class MessageRouter {
@@ -102,13 +106,19 @@ private:
   struct Pending {
     AgentId receiver;
     std::shared_ptr<const SharedMessage> message;
-    std::uint64_t id;  // MessageInfo::id
+    std::uint64_t id;     // MessageInfo::id
+    Reception reception;  // the receiver's, measured when the message was routed
   };
+  // A receiver on its way through the chain: what the stages said so far, beyond what they
+  // said for the whole message in receive().
   struct Candidate {
     AgentId receiver;
-    double delay;
     bool alive;
+    double delay;
+    double attenuation;  // dB
+    double rssi;         // dBm, NaN until a stage sets it
   };
+
 
   // The deliveries scheduled for each step from the next one on. Emptied buckets keep their
   // capacity for later steps: scheduling allocates nothing in a steady state.
@@ -128,6 +138,8 @@ private:
   void update_filters(const StateDatabase& database);
   void route_one(OutgoingMessage& message, AgentId sender, std::uint64_t sent_step, double sent_at);
   void drop(const MessageInfo& message, AgentId receiver, std::size_t stage, std::string_view reason);
+  // The link from sender to receiver as the receiver learns it, from the routing step's states.
+  Reception reception(AgentId sender, AgentId receiver, double rssi) const;
   // A message object no receiver holds any more, else a new one.
   std::shared_ptr<SharedMessage> fresh_message();
   std::string_view topic_name(std::uint32_t topic);
@@ -139,6 +151,9 @@ private:
   ChannelChain chain_;
   std::vector<AgentView> views_;
   std::vector<std::pair<std::size_t, std::size_t>> xy_;  // per agent: indices of its x and y states
+  // Per agent: the index of its theta state (its state's size when absent); apart from xy_, and
+  // small, since routing reads it for one receiver after another.
+  std::vector<std::uint32_t> theta_;
   std::vector<std::uint8_t> real_;  // per agent: 1 for a real agent (SIMULATED: 0); empty when none is
   std::vector<AgentId> senders_;
   std::vector<Wall> walls_;  // the world's obstacles, edge by edge

@@ -62,6 +62,7 @@ observer::World describe_world(const WorldConfig& world, const std::vector<bool>
   }
   for (const ChannelStageConfig& s : world.communication) w.channel.push_back({s.plugin, settings(s.parameters)});
   for (const ChannelStageConfig& s : world.world_plugins) w.world_plugins.push_back({s.plugin, settings(s.parameters)});
+  for (const Obstacle& o : world.obstacles) w.obstacles.push_back({o.points, o.closed});
   return w;
 }
 

@@ -183,7 +183,7 @@ TEST(Channels, EachBundledChannelDescribesItselfWithItsParameters) {
       {"radio",
        {"tx_power", "reference_loss", "reference_distance", "exponent", "shadowing", "noise_floor", "sensitivity", "modulation", "overhead"}},
       {"schedule", {"events"}},
-      {"line_of_sight", {}}};
+      {"line_of_sight", {"wall_loss"}}};
   for (const auto& [name, keys] : expected) {
     const PluginDescription d = loader().open(name, PluginKind::channel)->description();
     EXPECT_EQ(d.name, name);
@@ -217,6 +217,28 @@ TEST(Channels, IdealLetsEverythingThrough) {
   ideal->forward(m, 3, v);
   EXPECT_FALSE(v.dropped());
   EXPECT_EQ(v.delay(), 0.0);
+}
+
+// The signal along the chain: attenuations add up, an RSSI is whatever the last stage set,
+// and reset() starts a receiver from what the stages before left it.
+TEST(Channels, AVerdictCarriesTheAttenuationAndTheRssiAlongTheChain) {
+  Verdict v;
+  EXPECT_EQ(v.attenuation(), 0.0);
+  EXPECT_TRUE(std::isnan(v.rssi()));
+  v.attenuate(10);
+  v.attenuate(2.5);
+  EXPECT_EQ(v.attenuation(), 12.5);
+  v.set_rssi(-71);
+  v.set_rssi(-72);
+  EXPECT_EQ(v.rssi(), -72.0);
+  EXPECT_FALSE(v.dropped());
+  v.reset(0.5, 3, -60);
+  EXPECT_EQ(v.delay(), 0.5);
+  EXPECT_EQ(v.attenuation(), 3.0);
+  EXPECT_EQ(v.rssi(), -60.0);
+  v.reset(0);
+  EXPECT_EQ(v.attenuation(), 0.0);
+  EXPECT_TRUE(std::isnan(v.rssi()));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -569,12 +591,14 @@ TEST(BurstLoss, ParameterErrorsNameTheirPlace) {
 // radio
 
 // The fraction of `messages` messages of `bytes` bytes lost from agent 0 at the origin to
-// agent 1 at distance d, and the last reason.
+// agent 1 at distance d, after stages that attenuated each by `attenuation` dB, the last
+// reason and the last RSSI.
 struct RadioOutcome {
   double lost = 0;
   std::string reason;
+  double rssi = nan;
 };
-RadioOutcome radio_losses(FilterModule& radio, double d, std::size_t bytes, int messages = 20000) {
+RadioOutcome radio_losses(FilterModule& radio, double d, std::size_t bytes, int messages = 20000, double attenuation = 0) {
   World w(3);
   w.place(0, 0, 0, inf);
   w.place(1, d, 0, inf);
@@ -589,21 +613,23 @@ RadioOutcome radio_losses(FilterModule& radio, double d, std::size_t bytes, int 
   int lost = 0;
   for (int k = 0; k < messages; ++k) {
     const MessageInfo m{static_cast<std::uint64_t>(k), 0, true, "t", "T", payload, 0.0, 0};
-    v.reset(0);
+    v.reset(0, attenuation);
     radio.forward(m, 1, v);
     lost += v.dropped();
     if (v.dropped()) out.reason = v.reason();
-    v.reset(0);
+    out.rssi = v.rssi();
+    v.reset(0, attenuation);
     radio.forward(m, 2, v);
     EXPECT_FALSE(v.dropped()) << "an agent with no position is not restricted";
+    EXPECT_TRUE(std::isnan(v.rssi())) << "nor given an RSSI";
   }
   out.lost = lost / static_cast<double>(messages);
   return out;
 }
 
 // The formula of plugins/channels/radio/radio.cpp, written again.
-double expected_per(double d, std::size_t bytes, bool qpsk, double overhead = 16) {
-  const double received = 0 - 40 - 27 * std::log10(std::max(d, 1.0));
+double expected_per(double d, std::size_t bytes, bool qpsk, double overhead = 16, double attenuation = 0) {
+  const double received = 0 - 40 - 27 * std::log10(std::max(d, 1.0)) - attenuation;
   const double snr = std::pow(10.0, (received + 95) / 10);
   const double ber = 0.5 * std::erfc(std::sqrt(qpsk ? snr / 2 : snr));
   return 1 - std::pow(1 - ber, 8 * (static_cast<double>(bytes) + overhead));
@@ -638,6 +664,27 @@ TEST(Radio, SensitivityIsACutOffAndShadowingBlursIt) {
   const double margin = -40 - 27 * std::log10(25.0) + 80;
   const double p = 0.5 * std::erfc(margin / 6 / std::sqrt(2.0));
   EXPECT_NEAR(radio_losses(*blurred, 25, 20).lost, p, 4 * std::sqrt(p * (1 - p) / 20000));
+}
+
+// What the stages before it attenuated comes off the received power: the RSSI it sets and
+// the packet error rate drawn from it.
+TEST(Radio, TheAttenuationBeforeItWeakensTheSignalAndTheRssiSaysSo) {
+  for (const double attenuation : {0.0, 20.0}) {
+    SCOPED_TRACE(attenuation);
+    auto radio = stage("radio", {{"shadowing", "0"}, {"sensitivity", "-1000"}}, 4);
+    // At 12 m the link is clean (-69.1 dBm, SNR 25.9 dB); 20 dB less leaves an SNR of 5.9 dB
+    // and a packet error rate of about a half.
+    const double per = expected_per(12, 20, false, 16, attenuation);
+    const RadioOutcome o = radio_losses(*radio, 12, 20, 20000, attenuation);
+    EXPECT_EQ(o.rssi, 0 - 40 - 10 * 2.7 * std::log10(12.0) - attenuation);
+    EXPECT_NEAR(o.lost, per, 4 * std::sqrt(per * (1 - per) / 20000) + 1e-9);
+    if (attenuation > 0) {
+      EXPECT_GT(per, 0.3);
+      EXPECT_LT(per, 0.9);
+    } else {
+      EXPECT_LT(per, 1e-6);
+    }
+  }
 }
 
 TEST(Radio, ParameterErrorsNameTheirPlace) {
@@ -688,6 +735,53 @@ TEST(LineOfSight, MatchesBruteForceOnRandomWorlds) {
       }
     EXPECT_GT(blocked, 100u) << "walls block a good part of the pairs";
   }
+}
+
+// With wall_loss nothing is blocked: each wall between sender and receiver costs that many dB
+// in forward(), for a radio after it to subtract.
+TEST(LineOfSight, WithAWallLossWallsAttenuateInsteadOfBlocking) {
+  World w(5);
+  w.place(0, 0, 0, inf);
+  w.place(1, 9, 0, inf);   // behind the walls x = 3 and x = 6
+  w.place(2, 4, 0, inf);   // behind x = 3 only
+  w.place(3, 0, 5, inf);   // in sight
+  w.views[4].x = w.views[4].y = nan;  // nowhere
+  const std::vector<Wall> walls = {{3, -1, 3, 1}, {6, -1, 6, 1}};
+  AgentStates states = w.snapshot();
+  states.walls = walls;
+  auto los = stage("line_of_sight", {{"wall_loss", "10"}}, 1, 5);
+  FilterTable table;
+  table.reset(5);
+  los->updateFilter(states, table);
+  for (AgentId s = 0; s < 5; ++s) EXPECT_TRUE(table.hears_everyone(s)) << s << ": no one is filtered out";
+  const std::vector<std::uint8_t> bytes(8, 0);
+  const MessageInfo m{0, 0, true, "t", "T", bytes, 0.0, 0};
+  const auto attenuation = [&](AgentId receiver, double before) {
+    Verdict v;
+    v.reset(0, before);
+    los->receive(m, v);
+    los->forward(m, receiver, v);
+    EXPECT_FALSE(v.dropped());
+    return v.attenuation();
+  };
+  EXPECT_EQ(attenuation(1, 0), 20.0);
+  EXPECT_EQ(attenuation(1, 1.5), 21.5) << "added to what came before";
+  EXPECT_EQ(attenuation(2, 0), 10.0);
+  EXPECT_EQ(attenuation(3, 0), 0.0);
+  EXPECT_EQ(attenuation(4, 0), 0.0) << "an agent without a position is not attenuated";
+
+  // Blocking stays the default.
+  auto blocking = stage("line_of_sight", {}, 1, 5);
+  table.reset(5);
+  blocking->updateFilter(states, table);
+  EXPECT_FALSE(table.allows(0, 1));
+  EXPECT_FALSE(table.allows(0, 2));
+  EXPECT_TRUE(table.allows(0, 3));
+  EXPECT_TRUE(table.allows(0, 4));
+  Verdict v;
+  blocking->forward(m, 3, v);
+  EXPECT_EQ(v.attenuation(), 0.0);
+  EXPECT_EQ(init_error("line_of_sight", {{"wall_loss", "-3"}}), "w.yaml:3:7: wall_loss must be between 0 and 1e+06, got -3");
 }
 
 TEST(LineOfSight, AfterRangeItOnlyTakesAway) {

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -395,6 +396,98 @@ TEST(ChannelRuns, ScheduleEventErrorsNameTheirPlace) {
 
 // A trace accounts for every message: one line per send, one per pair delivered or dropped,
 // the counts equal to the statistics; ascari-trace's summary says the same.
+// Walls that weaken: a at the origin, b 12 m away behind two walls, c 12 m away in sight of a
+// and behind one wall from b. line_of_sight with wall_loss 10 then radio (no shadowing): a's
+// messages reach b 20 dB weaker than c, and are lost as often as the radio's formula says for
+// that power. Without wall_loss the walls block, as before.
+TEST(ChannelRuns, WallsAttenuateBeforeTheRadioAndItsRssiTravelsWithTheMessage) {
+  const auto world_with = [](const std::string& line_of_sight) {
+    return R"(
+WORLD:
+  TIME_STEP: 0.01
+  SEED: 5
+  OBSTACLES:
+  - {wall: [[4, -5], [4, 5]]}
+  - {wall: [[8, -5], [8, 5]]}
+  BEHAVIORS:
+  - name: beacon_bot
+    states: [x, y, theta]
+    control_commands: [v, w, beacon_sent, beacon_heard, beacon_heard_from, beacon_gaps]
+    DYNAMIC_MAP: {x: 'v*cos(theta)', y: 'v*sin(theta)', theta: 'w'}
+  AGENTS:
+  - {agent: a, BEHAVIOR: beacon_bot, CONTROLLER: beacon, period: 0.01, INITIAL: {x: 0, y: 0, theta: 0}}
+  - {agent: b, BEHAVIOR: beacon_bot, CONTROLLER: beacon, period: 0.01, INITIAL: {x: 12, y: 0, theta: 0}}
+  - {agent: c, BEHAVIOR: beacon_bot, CONTROLLER: beacon, period: 0.01, INITIAL: {x: 0, y: 12, theta: 0}}
+  COMMUNICATION:
+)" + line_of_sight + R"(
+  - plugin: radio
+    shadowing: 0
+    sensitivity: -1000
+)";
+  };
+  struct Link {
+    std::uint64_t delivered = 0, dropped = 0;
+    std::set<double> rssi;
+    std::size_t bytes = 0;
+  };
+  const auto run_links = [&](const std::string& line_of_sight) {
+    const WorldConfig world = parse_world(world_with(line_of_sight), "walls.yaml", {});
+    PluginLoader p = plugins();
+    Engine engine(world, p, 1);
+    engine.keep_message_events(true);
+    std::map<std::pair<AgentId, AgentId>, Link> links;
+    for (int k = 0; k < 1001; ++k) {
+      engine.step();
+      for (const MessageEvent& e : engine.message_events()) {
+        if (e.kind == MessageEvent::Kind::sent || e.sent_step >= 1000) continue;  // the last step's are not all done
+        Link& l = links[{e.sender, e.receiver}];
+        l.bytes = e.bytes;
+        if (e.kind == MessageEvent::Kind::delivered) {
+          ++l.delivered;
+          l.rssi.insert(e.reception.rssi);
+        } else {
+          ++l.dropped;
+          EXPECT_EQ(e.reason, "packet error");
+        }
+      }
+    }
+    return links;
+  };
+  // The radio's received power with its defaults, less the walls', and its packet error rate
+  // (BPSK, 16 bytes of overhead; plugins/channels/radio/radio.cpp).
+  const auto power = [](double d, double walls_db) { return 0 - 40 - 10 * 2.7 * std::log10(d) - walls_db; };
+  const auto per = [](double dbm, std::size_t bytes) {
+    const double ber = 0.5 * std::erfc(std::sqrt(std::pow(10.0, (dbm + 95) / 10)));
+    return 1 - std::pow(1 - ber, 8.0 * (static_cast<double>(bytes) + 16));
+  };
+  enum : AgentId { a, b, c };
+
+  const auto links = run_links("  - plugin: line_of_sight\n    wall_loss: 10\n");
+  ASSERT_EQ(links.size(), 6u) << "no pair is filtered out";
+  for (const auto& [pair, link] : links) {
+    const auto [s, r] = pair;
+    SCOPED_TRACE(std::to_string(s) + " -> " + std::to_string(r));
+    EXPECT_EQ(link.delivered + link.dropped, 1000u);  // sent at steps 0 .. 999
+    const bool ab = (s == a && r == b) || (s == b && r == a), bc = (s == b && r == c) || (s == c && r == b);
+    const double expected = ab ? power(12, 20) : bc ? power(std::hypot(12.0, 12.0), 10) : power(12, 0);
+    ASSERT_EQ(link.rssi.size(), 1u) << "static agents, no shadowing: one power per link";
+    EXPECT_DOUBLE_EQ(*link.rssi.begin(), expected);
+    const double p = per(expected, link.bytes);
+    EXPECT_NEAR(static_cast<double>(link.dropped) / 1000, p, 4 * std::sqrt(p * (1 - p) / 1000) + 1e-9);
+    if (ab) {
+      EXPECT_GT(p, 0.2) << "20 dB less makes the link between a and b lossy";
+      EXPECT_LT(p, 0.95);
+    }
+  }
+  EXPECT_EQ(links.at({a, c}).dropped, 0u) << "in sight: a clean link";
+
+  // Without wall_loss a wall blocks: a and b never hear each other, nor b and c; a and c as before.
+  const auto blocked = run_links("  - plugin: line_of_sight\n");
+  EXPECT_EQ(blocked.count({a, b}) + blocked.count({b, a}) + blocked.count({b, c}) + blocked.count({c, b}), 0u);
+  EXPECT_EQ(blocked.at({a, c}).delivered, 1000u);
+  EXPECT_DOUBLE_EQ(*blocked.at({a, c}).rssi.begin(), power(12, 0));
+}
+
 TEST(ChannelRuns, TheTraceHasEveryEventAndItsSummaryAgreesWithTheStats) {
   const WorldConfig world = parse_world(beacon_world("  - plugin: range\n  - plugin: drop\n    probability: 0.25\n"), "trace.yaml", {});
   PluginLoader p = plugins();

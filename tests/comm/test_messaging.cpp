@@ -1,12 +1,27 @@
 // Messages through the whole engine: delivery timing, addressing, ordering, statistics and
-// type safety, with agents as threads and as processes.
+// type safety, with agents as threads and as processes; what a receiver learns of the link
+// (Reception) on both paths.
+#include "digest.hpp"
 #include "engine.hpp"
+#include "frame_buffer.hpp"
+#include "frame_codec.hpp"
+#include "mail_frames.hpp"
 #include "process.hpp"
+
+#include <ascari/transceiver.hpp>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cmath>
 #include <fstream>
+#include <map>
+#include <numbers>
 #include <thread>
 
 using namespace ascari;
@@ -150,4 +165,268 @@ TEST(Messaging, ProcessesExchangeMessagesLikeThreadsThroughALossyChannel) {
   for (const char* key : {"messages_sent", "messages_delivered", "messages_dropped", "messages_in_flight", "bytes_delivered",
                           "agent_messages", "channel_stages", "message_delay"})
     EXPECT_EQ(threads[key], processes[key]) << key;
+}
+
+// ---------------------------------------------------------------------------------------
+// What the receiver learns: the sender's offset, the receiver's heading and the radio's RSSI,
+// from the states the channel saw when it routed the message.
+
+namespace {
+
+// a moves along x at 1 m/s from (3, 0); c sits at (0, 4) heading 0.5 rad; p at the origin has
+// no theta; u has no position at all. A radio with no shadowing and no noise loses nothing
+// and gives every placed receiver its RSSI.
+std::string reception_world(const std::string& settings = "") {
+  return "WORLD:\n  TIME_STEP: 0.01\n" + settings + R"(
+  COMMUNICATION:
+  - plugin: radio
+    shadowing: 0
+    noise_floor: -1000
+    sensitivity: -1000
+  BEHAVIORS:
+  - name: mover
+    states: [x, y, theta]
+    control_commands: [heard, lag, order_ok]
+    DYNAMIC_MAP: {x: '1', y: '0', theta: '0'}
+  - name: talker
+    states: [x, y, theta]
+    control_commands: [heard, lag, order_ok]
+    DYNAMIC_MAP: {x: '0', y: '0', theta: '0'}
+  - name: point
+    states: [x, y]
+    control_commands: [heard, lag, order_ok]
+    DYNAMIC_MAP: {x: '0', y: '0'}
+  - name: blob
+    states: [u]
+    control_commands: [heard, lag, order_ok]
+    DYNAMIC_MAP: {u: '0'}
+  AGENTS:
+  - {agent: a, BEHAVIOR: mover, CONTROLLER: )" ASCARI_TEST_PLUGIN_DIR R"(/chatter_law.so, INITIAL: {x: 3, y: 0, theta: 0}}
+  - {agent: c, BEHAVIOR: talker, CONTROLLER: )" ASCARI_TEST_PLUGIN_DIR R"(/chatter_law.so, INITIAL: {x: 0, y: 4, theta: 0.5}, silent: true}
+  - {agent: p, BEHAVIOR: point, CONTROLLER: )" ASCARI_TEST_PLUGIN_DIR R"(/chatter_law.so, INITIAL: {x: 0, y: 0}, silent: true}
+  - {agent: u, BEHAVIOR: blob, CONTROLLER: )" ASCARI_TEST_PLUGIN_DIR R"(/chatter_law.so, INITIAL: {u: 0}, silent: true}
+)";
+}
+
+// The radio's received power at d metres with its defaults (tx_power 0 dBm, reference_loss
+// 40 dB at 1 m, exponent 2.7), as plugins/channels/radio/radio.cpp documents it.
+double radio_rssi(double d) { return 0 - 40 - 10 * 2.7 * std::log10(std::max(d, 1.0)); }
+
+bool same(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+
+struct Ping {
+  int k = 0;
+  template <class Archive> void serialize(Archive& a) { a(k); }
+};
+
+// What transceivers are made from, without a control law.
+class Endpoint final : public Communicator {
+public:
+  explicit Endpoint(MessagePort& port) : port_(&port) {}
+  MessagePort& messages() override { return *port_; }
+
+private:
+  MessagePort* port_;
+};
+
+// One delivery as a receiver saw it, keyed by receiver and sending step.
+using Heard = std::map<std::pair<std::string, std::uint64_t>, Reception>;
+
+void expect_same(const Heard& a, const Heard& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [key, x] : a) {
+    const auto it = b.find(key);
+    ASSERT_NE(it, b.end()) << key.first << " at step " << key.second;
+    const Reception& y = it->second;
+    EXPECT_TRUE(same(x.dx, y.dx) && same(x.dy, y.dy) && same(x.receiver_heading, y.receiver_heading) && same(x.rssi, y.rssi))
+        << key.first << " at step " << key.second << ": dx " << x.dx << " / " << y.dx << ", dy " << x.dy << " / " << y.dy
+        << ", heading " << x.receiver_heading << " / " << y.receiver_heading << ", rssi " << x.rssi << " / " << y.rssi;
+  }
+}
+
+// An agent process by hand, on a blocking socket: hosts `names`, answers every step with zero
+// commands and keeps what was delivered, as the frames carried it.
+Heard fake_agent_process(const std::string& config, const std::vector<std::string>& names, std::size_t commands, int port) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(static_cast<std::uint16_t>(port));
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd, reinterpret_cast<const sockaddr*>(&to), sizeof to) != 0) {
+    ::close(fd);
+    ADD_FAILURE() << "cannot connect to the server";
+    return {};
+  }
+  wire::FrameEncoder encoder;
+  wire::FrameBuffer frames(wire::default_max_payload);
+  const auto send = [&](wire::FrameType type, std::uint32_t sender, std::uint64_t step, const auto& payload) {
+    const std::span<const std::uint8_t> frame = encoder.encode(type, sender, step, payload);
+    for (std::size_t done = 0; done < frame.size();) {
+      const ssize_t n = ::send(fd, frame.data() + done, frame.size() - done, MSG_NOSIGNAL);
+      if (n <= 0) throw std::runtime_error("the server closed the connection");
+      done += static_cast<std::size_t>(n);
+    }
+  };
+  const auto receive = [&]() -> wire::Frame {
+    for (;;) {
+      if (std::optional<wire::Frame> frame = frames.next()) return *frame;
+      const std::span<std::uint8_t> room = frames.space();
+      const ssize_t n = ::recv(fd, room.data(), room.size(), 0);
+      if (n <= 0) throw std::runtime_error("the server closed the connection");
+      frames.filled(static_cast<std::size_t>(n));
+    }
+  };
+  Heard heard;
+  try {
+    send(wire::FrameType::hello, 0, 0, wire::Hello{"agent", ASCARI_PLUGIN_ABI_VERSION, names, file_digest(config), ""});
+    const wire::Frame reply = receive();
+    if (reply.header.type != wire::FrameType::welcome) throw std::runtime_error("not welcome");
+    wire::Welcome welcome;
+    wire::decode_payload(reply.payload, welcome);
+    wire::StepCommands answer;
+    for (std::uint32_t id : welcome.agent_ids) answer.agents.push_back({id, std::vector<double>(commands, 0.0), {}, {}});
+    for (;;) {
+      const wire::Frame frame = receive();
+      if (frame.header.type == wire::FrameType::shutdown) break;
+      wire::StepState state;
+      wire::decode_payload(frame.payload, state);
+      for (std::size_t k = 0; k < state.agents.size(); ++k)
+        for (const wire::Delivery& d : state.agents[k].inbox)
+          heard[{names[k], static_cast<std::uint64_t>(std::llround(d.sent_at / 0.01))}] = {d.dx, d.dy, d.receiver_heading, d.rssi};
+      send(wire::FrameType::step_commands, welcome.agent_ids.front(), frame.header.step, answer);
+    }
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "fake agent process: " << e.what();
+  }
+  ::close(fd);
+  return heard;
+}
+
+}  // namespace
+
+// The router's side and the receiver's, agents as threads and as processes, at known
+// positions: the same values, exactly, down to the control law's Message<T>.
+TEST(Messaging, AReceiverLearnsTheOffsetHeadingAndRssiTheSameInThreadsAndProcesses) {
+  const WorldConfig world = parse_world(reception_world(), "reception.yaml", {});
+  PluginLoader plugins({ASCARI_TEST_PLUGIN_DIR, ASCARI_PLUGIN_DIR});
+  StateDatabase database(world);
+  const AgentDirectory directory(world.sender_names);
+  TopicDirectory topics;
+  MessageRouter router(world, database, directory, topics, ChannelChain(world, plugins));
+  const std::size_t n = database.size();
+  std::vector<Mailbox> mailboxes(n);
+  std::vector<std::unique_ptr<MailboxPort>> ports;
+  std::vector<std::unique_ptr<Endpoint>> endpoints;
+  std::vector<std::unique_ptr<Transceiver<Ping>>> pings;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    ports.push_back(std::make_unique<MailboxPort>(directory, topics, i, mailboxes[i]));
+    endpoints.push_back(std::make_unique<Endpoint>(*ports[i]));
+    pings.push_back(std::make_unique<Transceiver<Ping>>(*endpoints[i], "ping"));
+  }
+  // The other side of the frames: an agent process's own directories, ports and inboxes.
+  const AgentDirectory their_directory(world.sender_names);
+  TopicDirectory their_topics;
+  std::vector<Mailbox> their_mailboxes(n);
+  std::vector<InboxFiller> their_inboxes(n);
+  std::vector<std::unique_ptr<MailboxPort>> their_ports;
+  std::vector<std::unique_ptr<Endpoint>> their_endpoints;
+  std::vector<std::unique_ptr<Receiver<Ping>>> their_pings;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    their_ports.push_back(std::make_unique<MailboxPort>(their_directory, their_topics, i, their_mailboxes[i]));
+    their_endpoints.push_back(std::make_unique<Endpoint>(*their_ports[i]));
+    their_pings.push_back(std::make_unique<Receiver<Ping>>(*their_endpoints[i], "ping"));
+  }
+
+  pings[0]->send(Ping{7});  // a, at (3, 0), to everyone
+  database.set_clock(1, 0.01);
+  router.route(mailboxes, database, 0, 0.0);
+  router.deliver(mailboxes, 1, 0.01);
+
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  struct Expected {
+    double dx, dy, heading, rssi;
+  };
+  const std::vector<Expected> expected = {
+      {},                           // a does not hear itself
+      {3, -4, 0.5, radio_rssi(5)},  // c at (0, 4), heading 0.5: a is 5 m away
+      {3, 0, nan, radio_rssi(3)},   // p at the origin, no theta
+      {nan, nan, nan, nan}};        // u, nowhere
+  wire::FrameEncoder encoder;
+  for (std::uint32_t r = 1; r < n; ++r) {
+    SCOPED_TRACE(directory.name(r));
+    // As an agent process gets it: through a step_state frame.
+    wire::StepState out{0.01, {{r, {}, {}}}};
+    for (const IncomingMessage& m : mailboxes[r].inbox.messages) to_frame(m, topics, out.agents[0].inbox.emplace_back());
+    wire::StepState in;
+    wire::decode_payload(encoder.encode(wire::FrameType::step_state, 0, 1, out).subspan(wire::header_size), in);
+    for (wire::Delivery& d : in.agents[0].inbox) from_frame(std::move(d), their_topics, their_directory, their_inboxes[r]);
+    their_inboxes[r].hand_over(their_mailboxes[r]);
+    their_ports[r]->accept();
+    const std::vector<Message<Ping>>& remote = their_pings[r]->receive();
+    // As a thread gets it.
+    ports[r]->accept();
+    const std::vector<Message<Ping>>& local = pings[r]->receive();
+    ASSERT_EQ(local.size(), 1u);
+    ASSERT_EQ(remote.size(), 1u);
+    for (const Message<Ping>* m : {&local[0], &remote[0]}) {
+      EXPECT_EQ(m->data.k, 7);
+      EXPECT_EQ(m->sender, "a");
+      EXPECT_TRUE(same(m->dx, expected[r].dx)) << m->dx;
+      EXPECT_TRUE(same(m->dy, expected[r].dy)) << m->dy;
+      EXPECT_TRUE(same(m->receiver_heading, expected[r].heading)) << m->receiver_heading;
+      EXPECT_TRUE(same(m->rssi, expected[r].rssi)) << m->rssi << " against " << expected[r].rssi;
+      const double dx = expected[r].dx, dy = expected[r].dy;
+      EXPECT_TRUE(same(m->distance(), std::sqrt(dx * dx + dy * dy))) << m->distance();
+      EXPECT_TRUE(same(m->bearing(), std::atan2(dy, dx))) << m->bearing();
+      EXPECT_TRUE(same(m->relative_bearing(), std::remainder(std::atan2(dy, dx) - expected[r].heading, 2 * std::numbers::pi)));
+    }
+  }
+}
+
+// The positions are those after the sending step's integration (the paper's Figure 3:
+// integrate, update the filter, forward): a moves 1 m/s, so a message it sent at step k is
+// measured with a at x = 3 + 0.01 (k + 1). The same, value for value, when the receivers run
+// in an agent process.
+TEST(Messaging, TheLinkIsMeasuredAfterTheSendingStepsIntegrationInThreadsAndProcesses) {
+  World threads(reception_world("  DURATION: 0.3\n"));
+  threads.engine->keep_message_events(true);
+  Heard in_threads;
+  for (int k = 0; k < 30; ++k) {
+    threads.engine->step();
+    for (const MessageEvent& e : threads.engine->message_events())
+      if (e.kind == MessageEvent::Kind::delivered) in_threads[{threads.engine->directory().name(e.receiver), e.sent_step}] = e.reception;
+  }
+  ASSERT_EQ(in_threads.size(), 3u * 29);  // sent at steps 0 .. 28, delivered at 1 .. 29
+  for (const auto& [key, link] : in_threads) {
+    const auto& [receiver, k] = key;
+    SCOPED_TRACE(receiver + " at step " + std::to_string(k));
+    const double x = 3 + 0.01 * static_cast<double>(k + 1);
+    if (receiver == "c") {
+      EXPECT_NEAR(link.dx, x, 1e-12);
+      EXPECT_EQ(link.dy, -4.0);
+      EXPECT_EQ(link.receiver_heading, 0.5);
+      EXPECT_NEAR(link.rssi, radio_rssi(std::hypot(x, 4)), 1e-9);
+      EXPECT_NEAR(link.bearing(), std::atan2(-4, x), 1e-12);
+    } else if (receiver == "p") {
+      EXPECT_NEAR(link.dx, x, 1e-12);
+      EXPECT_EQ(link.dy, 0.0);
+      EXPECT_TRUE(std::isnan(link.receiver_heading));
+      EXPECT_TRUE(std::isnan(link.relative_bearing()));
+      EXPECT_NEAR(link.rssi, radio_rssi(x), 1e-9);
+    } else {
+      EXPECT_EQ(receiver, "u");
+      EXPECT_TRUE(std::isnan(link.dx) && std::isnan(link.dy) && std::isnan(link.distance()) && std::isnan(link.bearing()));
+      EXPECT_TRUE(std::isnan(link.rssi)) << "the radio has no distance to compute a power from";
+    }
+  }
+
+  const std::string config = test::temp_path("reception.yaml"), port_file = test::temp_path("reception-port");
+  std::ofstream(config) << reception_world("  DURATION: 0.3\n");
+  test::Process server({ASCARI_BIN_DIR "/ascari-server", config, "--quiet", "--port", "0", "--port-file", port_file, "--process-agents", "c,p,u"});
+  const std::string port = test::wait_for_port_file(port_file);
+  ASSERT_FALSE(port.empty());
+  const Heard in_processes = fake_agent_process(config, {"c", "p", "u"}, 3, std::stoi(port));
+  const test::ProcessResult r = server.wait();
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  expect_same(in_threads, in_processes);
 }

@@ -49,12 +49,14 @@ public:
   const Parameters& parameters() const override { return parameters_; }
   const Parameters& world() const override { return parameters_; }
   const std::vector<std::string>& agents() const override { return directory_.names(); }
+  const std::vector<Obstacle>& obstacles() const override { return no_obstacles_; }
   double control_period() const override { return 0.01; }
   std::uint64_t seed() const override { return 0; }
   MessagePort& messages() override { return port_; }
 
   std::uint32_t id_;
   const AgentDirectory& directory_;
+  const std::vector<Obstacle> no_obstacles_;
   Mailbox mailbox_;
   InboxFiller inbox_;
   MailboxPort port_;

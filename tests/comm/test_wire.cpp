@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 using namespace ascari::wire;
 
 namespace {
@@ -53,6 +55,41 @@ TEST(Wire, PayloadsRoundTrip) {
   EXPECT_EQ(back.agents, hello.agents);
   EXPECT_EQ(back.token, "secret");
   EXPECT_EQ(back.config_digest, hello.config_digest);
+}
+
+// A delivery carries what the receiver learns of the link: four f64 after delivered_at, NaN
+// when unknown (as by default).
+TEST(Wire, DeliveriesCarryTheReception) {
+  FrameEncoder encoder;
+  Delivery known{3, "ping", 42, "Ping", 0.5, 0.51, 3.0, -4.0, 0.25, -58.5, {9, 8, 7}};
+  Delivery unknown;  // the defaults
+  unknown.sender = 1;
+  const StepState out{0.51, {{2, {1.0}, {known, unknown}}}};
+  StepState in;
+  decode_payload(encoder.encode(FrameType::step_state, 0, 51, out).subspan(header_size), in);
+  ASSERT_EQ(in.agents.size(), 1u);
+  ASSERT_EQ(in.agents[0].inbox.size(), 2u);
+  const Delivery& a = in.agents[0].inbox[0];
+  EXPECT_EQ(a.sender, 3u);
+  EXPECT_EQ(a.topic, "ping");
+  EXPECT_EQ(a.delivered_at, 0.51);
+  EXPECT_EQ(a.dx, 3.0);
+  EXPECT_EQ(a.dy, -4.0);
+  EXPECT_EQ(a.receiver_heading, 0.25);
+  EXPECT_EQ(a.rssi, -58.5);
+  EXPECT_EQ(a.bytes, known.bytes);
+  const Delivery& b = in.agents[0].inbox[1];
+  EXPECT_TRUE(std::isnan(b.dx) && std::isnan(b.dy) && std::isnan(b.receiver_heading) && std::isnan(b.rssi));
+  EXPECT_TRUE(b.bytes.empty());
+  // The layout: the four values follow delivered_at, before the message's bytes.
+  const auto with = encoder.encode(FrameType::step_state, 0, 0, StepState{0, {{0, {}, {known}}}});
+  const std::size_t with_size = with.size();
+  known.bytes.clear();
+  const std::size_t without_bytes = encoder.encode(FrameType::step_state, 0, 0, StepState{0, {{0, {}, {known}}}}).size();
+  EXPECT_EQ(with_size - without_bytes, 3u);
+  // header, endianness byte, time, one agent: id, no state, one delivery: sender, topic, type
+  // hash, type name, sent_at, delivered_at, dx, dy, heading, rssi, no bytes.
+  EXPECT_EQ(without_bytes, header_size + 1 + 8 + 8 + 4 + 8 + 8 + 4 + (8 + 4) + 8 + (8 + 4) + 8 * 2 + 8 * 4 + 8);
 }
 
 TEST(Wire, RealAgentDatagramsRoundTrip) {

@@ -141,3 +141,14 @@ TEST(WorldPlugins, AgentsInProcessesSeeWhatAgentsInThreadsSee) {
   EXPECT_EQ(j["world_messages"]["sent"], 50);
   EXPECT_EQ(j["world_metrics"][0]["plugin"], "echo_world");
 }
+
+// Control laws read the world's obstacles as a map, wherever they run; viewers are told them.
+TEST(WorldMap, ControlLawsSeeTheObstaclesOfTheConfig) {
+  Simulation r(chatters("  OBSTACLES:\n  - polygon: [[1, 1], [2, 1], [2, 2]]\n  - wall: [[0, 5], ['2*2', 5]]\n"));
+  const std::vector<Obstacle>& map = r.engine->control_law(1)->obstacles();
+  ASSERT_EQ(map.size(), 2u);
+  EXPECT_TRUE(map[0].closed);
+  EXPECT_EQ(map[0].points, (std::vector<Point>{{1, 1}, {2, 1}, {2, 2}}));
+  EXPECT_FALSE(map[1].closed);
+  EXPECT_EQ(map[1].points, (std::vector<Point>{{0, 5}, {4, 5}}));
+}

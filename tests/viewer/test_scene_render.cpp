@@ -110,6 +110,23 @@ TEST(ViewerRender, HeadingTurnsTheAgentsShape) {
   EXPECT_TRUE(pixel_is(image, 256, 500, colors::background));
 }
 
+TEST(ViewerRender, ObstaclesWhereTheConfigPutsThem) {
+  // A square block from (5, 5) to (7, 7) and a wall from (0, 15) to (5, 15).
+  Scene scene;
+  observer::World w = three_agents();
+  w.obstacles = {{{{5, 5}, {7, 5}, {7, 7}, {5, 7}}, true}, {{{0, 15}, {5, 15}}, false}};
+  scene.set_world(w);
+  scene.update(at(placed), 1, 0);
+  const QImage image = render_scene(scene, view(), only({Layer::obstacles}));
+  EXPECT_TRUE(pixel_is(image, 270, 380, colors::obstacle_fill));  // (6, 6): inside the block
+  EXPECT_TRUE(pixel_is(image, 200, 200, colors::obstacle));       // (2.5, 15): on the wall
+  EXPECT_TRUE(pixel_is(image, 200, 220, colors::background));     // (2.5, 14): beside it
+  const QImage hidden = render_scene(scene, view(), only({}));
+  EXPECT_TRUE(pixel_is(hidden, 270, 380, colors::background));
+  w.obstacles = {{{{5, 5}, {7, 5}}, true}};  // a polygon of two corners
+  EXPECT_THROW(scene.set_world(w), observer::ProtocolError);
+}
+
 TEST(ViewerRender, LinksOnlyWithinRange) {
   Scene scene;
   scene.set_world(three_agents());

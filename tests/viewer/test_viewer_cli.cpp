@@ -115,7 +115,7 @@ TEST(ViewerCli, ErrorsSayWhatIsWrong) {
   EXPECT_NE(both.err.find("--server and --replay exclude each other"), std::string::npos) << both.err;
   const ProcessResult hide = run({viewer_exe, "--replay", "x.csv", "--hide", "clouds"});
   EXPECT_EQ(hide.exit_code, 2);
-  EXPECT_NE(hide.err.find("--hide: no layer 'clouds' (layers: grid, bounds, trails"), std::string::npos) << hide.err;
+  EXPECT_NE(hide.err.find("--hide: no layer 'clouds' (layers: grid, bounds, obstacles, trails"), std::string::npos) << hide.err;
   const std::string bad = write_config("bad.csv", "t,agent,x,y\n0,a,1,2\n0,b,1\n");
   const ProcessResult record = run({viewer_exe, "--replay", bad, "--screenshot", temp_path("bad.png")});
   EXPECT_EQ(record.exit_code, 1);

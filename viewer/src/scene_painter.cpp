@@ -12,8 +12,8 @@ namespace ascari::viewer {
 
 namespace {
 
-constexpr std::array<const char*, all_layers.size()> layer_names = {"grid",     "bounds", "trails",   "areas", "links",
-                                                                    "messages", "names",  "drawings", "hud"};
+constexpr std::array<const char*, all_layers.size()> layer_names = {"grid",  "bounds",   "obstacles", "trails",   "areas",
+                                                                    "links", "messages", "names",     "drawings", "hud"};
 
 // 1, 2, 5 times a power of ten: the smallest such length at least `at_least` long.
 double nice_length(double at_least) {
@@ -62,6 +62,22 @@ void paint_bounds(QPainter& p, const Scene& s, const ViewTransform& v) {
   p.setPen(QPen(colors::bounds, 1.5, s.world().bounds.empty() ? Qt::DashLine : Qt::SolidLine));
   p.setBrush(Qt::NoBrush);
   p.drawRect(QRectF(v.to_screen(e->xmin, e->ymax), v.to_screen(e->xmax, e->ymin)));
+}
+
+// The world's OBSTACLES, as the line_of_sight channel sees them: polygons filled, walls as lines.
+void paint_obstacles(QPainter& p, const Scene& s, const ViewTransform& v) {
+  p.setPen(QPen(colors::obstacle, 2, Qt::SolidLine, Qt::FlatCap, Qt::MiterJoin));
+  for (const observer::Obstacle& o : s.world().obstacles) {
+    QPolygonF points;
+    for (const Point& q : o.points) points << v.to_screen(q.x, q.y);
+    if (o.closed) {
+      p.setBrush(colors::obstacle_fill);
+      p.drawPolygon(points);
+    } else {
+      p.setBrush(Qt::NoBrush);
+      p.drawPolyline(points);
+    }
+  }
 }
 
 // Outlines only: a thousand translucent fills cost more than the rest of a frame. The
@@ -268,6 +284,7 @@ void paint_scene(QPainter& p, const Scene& s, const ViewTransform& v, const Pain
   if (l[Layer::grid]) paint_grid(p, v);
   if (!s.has_world()) return;
   if (l[Layer::bounds]) paint_bounds(p, s, v);
+  if (l[Layer::obstacles]) paint_obstacles(p, s, v);
   if (s.has_state()) {
     if (l[Layer::areas]) paint_areas(p, s, v, o.selected);
     if (l[Layer::trails]) paint_trails(p, s, v);

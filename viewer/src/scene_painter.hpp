@@ -31,9 +31,9 @@ struct ViewTransform {
   static ViewTransform fit(const Extent& extent, int width, int height);
 };
 
-enum class Layer { grid, bounds, trails, areas, links, messages, names, drawings, hud };
-inline constexpr std::array<Layer, 9> all_layers = {Layer::grid,  Layer::bounds, Layer::trails,   Layer::areas, Layer::links,
-                                                     Layer::messages, Layer::names, Layer::drawings, Layer::hud};
+enum class Layer { grid, bounds, obstacles, trails, areas, links, messages, names, drawings, hud };
+inline constexpr std::array<Layer, 10> all_layers = {Layer::grid,  Layer::bounds,   Layer::obstacles, Layer::trails,   Layer::areas,
+                                                      Layer::links, Layer::messages, Layer::names,     Layer::drawings, Layer::hud};
 const char* layer_name(Layer layer);  // "grid", "bounds", ... as --hide takes them
 std::optional<Layer> layer_named(const std::string& name);
 
@@ -51,6 +51,8 @@ inline const QColor background{250, 250, 246};
 inline const QColor grid{226, 226, 220};
 inline const QColor bounds{70, 70, 70};
 inline const QColor link{110, 130, 165};
+inline const QColor obstacle{90, 90, 90};
+inline const QColor obstacle_fill{200, 200, 200};
 inline const QColor delivered{20, 170, 60};
 inline const QColor dropped{225, 20, 30};
 inline const QColor frozen{150, 150, 150};

@@ -95,7 +95,7 @@ int viewer_main(int argc, char** argv) {
   QCommandLineParser parser;
   parser.setApplicationDescription(
       "ASCARI 2D viewer: watches a running ascari-server (a passive observer, attached at any time), or plays a record "
-      "file.\nLayers for --hide: grid, bounds, trails, areas, links, messages, names, drawings, hud.");
+      "file.\nLayers for --hide: grid, bounds, obstacles, trails, areas, links, messages, names, drawings, hud.");
   parser.addHelpOption();
   parser.addVersionOption();
   const QCommandLineOption server({"s", "server"}, "the server's observer port (default 127.0.0.1:7451)", "HOST:PORT", "127.0.0.1:7451");

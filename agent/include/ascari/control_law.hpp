@@ -5,6 +5,7 @@
 #pragma once
 
 #include <ascari/message_port.hpp>
+#include <ascari/obstacle.hpp>
 #include <ascari/plugin.hpp>
 #include <ascari/publisher.hpp>
 #include <ascari/value.hpp>
@@ -51,6 +52,8 @@ public:
   virtual const Parameters& world() const = 0;
   // Every agent of the world, this one included, in the config's order (real ones too).
   virtual const std::vector<std::string>& agents() const = 0;
+  // The world's static obstacles (OBSTACLES): a read-only map, the same everywhere the law runs.
+  virtual const std::vector<Obstacle>& obstacles() const = 0;
   // Seconds between two calls of control().
   virtual double control_period() const = 0;
   // A seed of this agent's own, derived from the world SEED, for the law's random draws.

@@ -4,7 +4,10 @@
 // is why a control law's communication code does not change between them.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
+#include <numbers>
 #include <span>
 #include <string>
 #include <string_view>
@@ -19,6 +22,25 @@ struct TypeTag {
   std::string name;
 };
 
+// What the receiver learns of the link with a message, as a real radio tells it (ARGoS's
+// range-and-bearing sensor, Webots' receiver): measured from the true states the channel saw
+// when it routed the message — those after the sending step's integration, see
+// docs/communication.md — and NaN when unknown. The offset is stored and the angles computed
+// when asked, so that a law that does not read them does not pay for them.
+struct Reception {
+  static constexpr double unknown = std::numeric_limits<double>::quiet_NaN();
+  double dx = unknown, dy = unknown;  // m, world frame: the sender's x, y less the receiver's; NaN unless both have them
+  double receiver_heading = unknown;  // rad: the receiver's theta state then; NaN without one
+  double rssi = unknown;              // dBm: the received signal strength a channel stage (radio) computed
+
+  // m, from the receiver to the sender.
+  double distance() const { return std::sqrt(dx * dx + dy * dy); }
+  // rad in [-pi, pi]: the direction in which the receiver sees the sender, world frame (0: +x, pi/2: +y).
+  double bearing() const { return std::atan2(dy, dx); }
+  // rad in [-pi, pi]: the same from the receiver's heading (0: straight ahead, > 0: to its left).
+  double relative_bearing() const { return std::remainder(bearing() - receiver_heading, 2 * std::numbers::pi); }
+};
+
 struct IncomingMessage {
   std::uint32_t sender = 0;      // the sender's agent id
   std::string_view sender_name;
@@ -27,6 +49,7 @@ struct IncomingMessage {
   std::span<const std::uint8_t> bytes;  // the serialized message
   std::uint32_t topic = 0;       // the topic's number in this process (see open_topic)
   std::uint64_t type_hash = 0;   // TypeTag::hash of the sender's type
+  Reception reception;           // per receiver: this receiver's link with the sender
 };
 
 class MessagePort {

@@ -8,7 +8,7 @@
 //     poses_ = std::make_unique<ascari::Transceiver<Pose>>(agent, "pose");
 //   }
 //   void control(ascari::ControlStep& step) override {
-//     for (const ascari::Message<Pose>& m : poses_->receive()) { ... m.sender, m.data ... }
+//     for (const ascari::Message<Pose>& m : poses_->receive()) { ... m.sender, m.data, m.distance() ... }
 //     poses_->send(Pose{step.state(x_), step.state(y_)});          // broadcast
 //     poses_->send_to("leader", Pose{...});                         // 1-to-1
 //     poses_->send_to({"a", "b"}, Pose{...});                       // 1-to-N
@@ -40,8 +40,13 @@
 
 namespace ascari {
 
+// A message as a receiver gets it. As a Reception it also tells what a radio would about the
+// link (docs/communication.md, "What the receiver learns"), NaN when unknown: m.dx, m.dy (the
+// sender's position less the receiver's, world frame), m.distance(), m.bearing(),
+// m.relative_bearing() (from the receiver's heading), m.receiver_heading, m.rssi (dBm, from a
+// `radio` stage). Positions are those of the step after the sending step.
 template <class T>
-struct Message {
+struct Message : Reception {
   std::string sender;
   std::uint32_t sender_id = 0;  // the sender's index among the world's agents (0 .. N-1)
   double sent_at = 0;
@@ -146,6 +151,7 @@ public:
       m.sender_id = in.sender;
       m.sent_at = in.sent_at;
       m.delivered_at = in.delivered_at;
+      static_cast<Reception&>(m) = in.reception;
       // cereal reads through the stream buffer, never touching the stream's state: no clear().
       decoder_->source.reset(in.bytes);
       cereal::BinaryInputArchive archive(decoder_->stream);  // fresh per message, like the sender's

@@ -3,13 +3,20 @@
 // crossing it. Agents without a position are not restricted. Put it after `range`: it then
 // tests only the pairs within range.
 //
-// No parameters. Example:
+// Parameters:
+//   wall_loss  none  dB per wall crossed. Absent: a wall blocks (the filter excludes the pair).
+//                    Given: nothing is blocked; each message to each receiver is attenuated by
+//                    wall_loss times the walls its segment meets (each wall and each polygon
+//                    edge counts once, so a path through a polygon's corner meets two edges),
+//                    for a `radio` stage after this one to subtract from its received power.
+// Example:
 //   OBSTACLES:
 //   - {wall: [[0, -5], [0, 5]]}
 //   - {polygon: [[10, 0], [12, 0], [12, 2], [10, 2]]}
 //   COMMUNICATION:
 //   - plugin: range
-//   - plugin: line_of_sight
+//   - plugin: line_of_sight      # or, walls that weaken: {plugin: line_of_sight, wall_loss: 10}
+//   - plugin: radio              # with wall_loss: after line_of_sight
 //
 // Cost: the walls are put once into a uniform grid (cells about the mean wall length, at
 // most ~4 cells per wall); a pair tests only the walls of the cells its segment's bounding
@@ -20,6 +27,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
+#include <span>
 #include <vector>
 
 namespace {
@@ -68,18 +77,21 @@ public:
     seen_.assign(walls_.size(), 0);
   }
 
-  bool blocked(double ax, double ay, double bx, double by) {
-    if (walls_.empty()) return false;
+  bool blocked(double ax, double ay, double bx, double by) { return meets(ax, ay, bx, by, 1) > 0; }
+
+  // How many walls segment a-b meets, counting at most `enough`.
+  std::size_t meets(double ax, double ay, double bx, double by, std::size_t enough = std::numeric_limits<std::size_t>::max()) {
+    if (walls_.empty()) return 0;
     ++stamp_;
-    bool hit = false;
+    std::size_t hits = 0;
     for_cells(ax, ay, bx, by, [&](std::size_t c) {
       for (std::uint32_t k : cells_[c]) {
-        if (hit || seen_[k] == stamp_) continue;
+        if (hits >= enough || seen_[k] == stamp_) continue;
         seen_[k] = stamp_;
-        hit = segments_meet(ax, ay, bx, by, walls_[k]);
+        hits += segments_meet(ax, ay, bx, by, walls_[k]);
       }
     });
-    return hit;
+    return hits;
   }
 
 private:
@@ -108,15 +120,25 @@ private:
 class LineOfSight : public ascari::FilterModule {
 public:
   static ascari::PluginDescription describe() {
-    return {"line_of_sight", "1.0", "Lets a message through only if the segment from sender to receiver crosses no obstacle (OBSTACLES).", {}};
+    return {"line_of_sight",
+            "1.1",
+            "Lets a message through only if the segment from sender to receiver crosses no obstacle (OBSTACLES); with "
+            "wall_loss, attenuates it by that many dB per wall crossed instead, for a radio stage after it.",
+            {{"wall_loss", "none", "dB per wall crossed instead of blocking (none: a wall blocks); put radio after line_of_sight"}}};
+  }
+
+  void init(const ascari::ChannelSetup& setup) override {
+    if (setup.parameters.find("wall_loss")) wall_loss_ = setup.parameters.number_in("wall_loss", 0.0, 0.0, 1e6);
   }
 
   void updateFilter(const ascari::AgentStates& states, ascari::FilterTable& table) override {
+    agents_ = states.agents;
     if (states.walls.empty()) return;
     if (!built_) {
       grid_.build(states.walls);  // obstacles are static
       built_ = true;
     }
+    if (wall_loss_) return;  // walls weaken messages in forward(), they block none
     const std::span<const ascari::AgentView> agents = states.agents;
     const auto placed = [&](AgentId a) { return std::isfinite(agents[a].x) && std::isfinite(agents[a].y); };
     for (AgentId s : states.senders) {
@@ -134,9 +156,18 @@ public:
     }
   }
 
+  void forward(const ascari::MessageInfo& message, AgentId receiver, ascari::Verdict& verdict) override {
+    if (!wall_loss_ || !built_ || message.sender >= agents_.size() || receiver >= agents_.size()) return;
+    const ascari::AgentView &s = agents_[message.sender], &r = agents_[receiver];
+    if (!(std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(r.x) && std::isfinite(r.y))) return;
+    if (const std::size_t walls = grid_.meets(s.x, s.y, r.x, r.y)) verdict.attenuate(*wall_loss_ * static_cast<double>(walls));
+  }
+
 private:
   WallGrid grid_;
   bool built_ = false;
+  std::optional<double> wall_loss_;  // dB per wall; none: walls block
+  std::span<const ascari::AgentView> agents_;
   std::vector<AgentId> visible_;
 };
 

@@ -3,13 +3,16 @@
 //
 //   path loss    PL(d) = reference_loss + 10 exponent log10(max(d, reference_distance) / reference_distance) + X
 //                (dB; X ~ Normal(0, shadowing) dB, log-normal shadowing, drawn per message and link)
-//   received     P = tx_power - PL(d)                                    (dBm)
+//   received     P = tx_power - PL(d) - A                                (dBm; the receiver's RSSI)
+//                (A: the attenuation in dB the stages before this one added, e.g. line_of_sight
+//                with wall_loss: 10 dB per wall crossed; 0 without such stages)
 //   SNR          P - noise_floor                                          (dB, as Eb/N0 for bpsk, Es/N0 for qpsk)
 //   bit errors   bpsk: BER = Q(sqrt(2 SNR)) = erfc(sqrt(SNR)) / 2;  qpsk (Gray): BER = erfc(sqrt(SNR / 2)) / 2
 //   packet       PER = 1 - (1 - BER)^(8 (bytes + overhead)), bytes = the message's serialized size
 //
 // A message whose received power is below `sensitivity` is dropped ("below sensitivity"),
-// else with probability PER ("packet error"). Agents that have no position pass unhindered.
+// else with probability PER ("packet error"). What gets through carries P as its RSSI
+// (Message<T>::rssi). Agents that have no position pass unhindered, with no RSSI.
 //
 // Parameters (defaults: a 2.4 GHz low-power radio indoors):
 //   tx_power            0     transmit power, dBm
@@ -23,6 +26,7 @@
 //   overhead            16    bytes the radio adds to each message (headers, CRC)
 //
 // Example: COMMUNICATION: [{plugin: radio, exponent: 3, shadowing: 6}]
+//          COMMUNICATION: [{plugin: line_of_sight, wall_loss: 10}, {plugin: radio}]   # walls weaken
 //
 // Reproducibility: three uniform draws per message and link (two for the shadowing, by
 // Box-Muller, one for the error) from ascari::LinkRandom with this stage's seed, whatever the
@@ -57,9 +61,10 @@ public:
     const RadioParameters d;
     using ascari::Value;
     return {"radio",
-            "1.0",
-            "Log-distance path loss with log-normal shadowing, received power -> SNR -> bit error rate (BPSK or QPSK) -> "
-            "packet error rate from the message's serialized size; an optional sensitivity cut-off.",
+            "1.1",
+            "Log-distance path loss with log-normal shadowing, less the attenuation of the stages before it (line_of_sight's "
+            "wall_loss), received power -> SNR -> bit error rate (BPSK or QPSK) -> packet error rate from the message's "
+            "serialized size; an optional sensitivity cut-off. Sets the receiver's RSSI.",
             {{"tx_power", Value::format_number(d.tx_power), "transmit power (dBm)"},
              {"reference_loss", Value::format_number(d.reference_loss), "path loss at the reference distance (dB)"},
              {"reference_distance", Value::format_number(d.reference_distance), "reference distance (m, > 0)"},
@@ -108,7 +113,8 @@ public:
     const double d = std::hypot(r.x - s.x, r.y - s.y);
     if (!std::isfinite(d)) return;
     const double shadow = parameters_.shadowing * std::sqrt(-2.0 * std::log1p(-u1)) * std::cos(2.0 * std::numbers::pi * u2);
-    const double power = received_power(d) - shadow;
+    const double power = received_power(d) - shadow - verdict.attenuation();
+    verdict.set_rssi(power);
     if (power < parameters_.sensitivity) {
       verdict.drop("below sensitivity");
       return;

@@ -136,6 +136,14 @@ struct MessageInfo {
 };
 
 // What a stage decides for a message (in receive) or a message and one receiver (in forward).
+//
+// Besides dropping and delaying, stages pass a signal along the chain, per message and
+// receiver: an attenuation in dB that stages add to (line_of_sight's wall_loss: obstacles
+// that weaken rather than block), and a received signal strength in dBm that a stage computes
+// (radio: from its link budget minus the attenuation so far) and that the receiver reads with
+// the message (Message<T>::rssi). A stage sees what the stages before it did, so order
+// matters: attenuating stages before radio. In receive() an attenuation or an RSSI applies to
+// every receiver of the message; rssi() reads NaN there (it is a receiver's).
 class Verdict {
 public:
   void drop(std::string_view reason) {
@@ -143,20 +151,28 @@ public:
     reason_ = reason;
   }
   void delay(double seconds) { delay_ += seconds; }
+  void attenuate(double db) { attenuation_ += db; }
+  void set_rssi(double dbm) { rssi_ = dbm; }
   bool dropped() const { return dropped_; }
   std::string_view reason() const { return reason_; }
-  double delay() const { return delay_; }  // seconds added so far along the chain
+  double delay() const { return delay_; }              // seconds added so far along the chain
+  double attenuation() const { return attenuation_; }  // dB added so far along the chain
+  double rssi() const { return rssi_; }                // dBm as the last stage that set it said; NaN before
 
-  void reset(double delay_so_far) {
+  void reset(double delay_so_far, double attenuation_so_far = 0, double rssi = std::numeric_limits<double>::quiet_NaN()) {
     dropped_ = false;
     reason_ = {};
     delay_ = delay_so_far;
+    attenuation_ = attenuation_so_far;
+    rssi_ = rssi;
   }
 
 private:
   bool dropped_ = false;
   std::string_view reason_;
   double delay_ = 0;
+  double attenuation_ = 0;
+  double rssi_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Reproducible draws per link: the n-th draw on link (sender, receiver) depends only on the
