@@ -39,8 +39,8 @@ std::string_view TopicDirectory::type_name(std::uint64_t hash) const {
 }
 
 IncomingMessage incoming(const SharedMessage& message, double delivered_at, const AgentDirectory& agents, const Reception& reception) {
-  return {message.sender,   agents.name(message.sender), message.sent_at, delivered_at, message.bytes, message.topic,
-          message.type_hash, reception};
+  return {message.sender, message.topic, agents.name(message.sender), message.sent_at, delivered_at, message.bytes, message.type_hash,
+          reception};
 }
 
 void InboxFiller::add(MessageOwner message, double delivered_at, const AgentDirectory& agents, const Reception& reception) {

@@ -782,6 +782,12 @@ TEST(LineOfSight, WithAWallLossWallsAttenuateInsteadOfBlocking) {
   blocking->forward(m, 3, v);
   EXPECT_EQ(v.attenuation(), 0.0);
   EXPECT_EQ(init_error("line_of_sight", {{"wall_loss", "-3"}}), "w.yaml:3:7: wall_loss must be between 0 and 1e+06, got -3");
+  EXPECT_EQ(init_error("line_of_sight", {{"wall_loss", "thick"}}),
+            "w.yaml:3:7: wall_loss: expected a number between 0 and 1e+06, got 'thick'");
+  auto written_out = stage("line_of_sight", {{"wall_loss", "none"}}, 1, 5);  // the default, written out: walls block
+  table.reset(5);
+  written_out->updateFilter(states, table);
+  EXPECT_FALSE(table.allows(0, 1));
 }
 
 TEST(LineOfSight, AfterRangeItOnlyTakesAway) {

@@ -43,11 +43,11 @@ struct Reception {
 
 struct IncomingMessage {
   std::uint32_t sender = 0;      // the sender's agent id
+  std::uint32_t topic = 0;       // the topic's number in this process (see open_topic)
   std::string_view sender_name;
   double sent_at = 0;            // simulated time of the control step it was sent in
   double delivered_at = 0;       // simulated time it became readable here
   std::span<const std::uint8_t> bytes;  // the serialized message
-  std::uint32_t topic = 0;       // the topic's number in this process (see open_topic)
   std::uint64_t type_hash = 0;   // TypeTag::hash of the sender's type
   Reception reception;           // per receiver: this receiver's link with the sender
 };

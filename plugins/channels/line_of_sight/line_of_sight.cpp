@@ -128,7 +128,9 @@ public:
   }
 
   void init(const ascari::ChannelSetup& setup) override {
-    if (setup.parameters.find("wall_loss")) wall_loss_ = setup.parameters.number_in("wall_loss", 0.0, 0.0, 1e6);
+    const ascari::Value* v = setup.parameters.find("wall_loss");
+    const bool none = v && v->is_scalar() && !v->is_number() && v->as_string() == "none";  // the default, written out
+    if (v && !none) wall_loss_ = setup.parameters.number_in("wall_loss", 0.0, 0.0, 1e6);
   }
 
   void updateFilter(const ascari::AgentStates& states, ascari::FilterTable& table) override {
