@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 namespace ascari {
@@ -83,27 +84,41 @@ void MessageRouter::Schedule::add(std::uint64_t step, Pending p) {
   buckets_[step - first_].push_back(std::move(p));
 }
 
-template <class Visit>
-void MessageRouter::Schedule::for_each_due(std::uint64_t step, Visit&& visit) {
+void MessageRouter::Schedule::take_due(std::uint64_t step, std::vector<Pending>& out) {
+  out.clear();
   while (!buckets_.empty() && first_ <= step) {
-    for (Pending& p : buckets_.front()) visit(p);
-    buckets_.front().clear();
-    spare_.push_back(std::move(buckets_.front()));
+    std::vector<Pending>& bucket = buckets_.front();
+    if (out.empty()) {
+      out.swap(bucket);  // the usual case, one step due: its bucket as it is
+    } else {
+      out.insert(out.end(), std::make_move_iterator(bucket.begin()), std::make_move_iterator(bucket.end()));
+      bucket.clear();
+    }
+    spare_.push_back(std::move(bucket));
     buckets_.pop_front();
     ++first_;
   }
 }
 
-std::shared_ptr<SharedMessage> MessageRouter::fresh_message() {
-  // Messages are released in about the order they were sent, so the oldest objects are
-  // looked at first; a few looks bound the cost when many are still in flight.
-  for (int look = 0; look < 4 && !messages_.empty(); ++look) {
-    if (reuse_from_ >= messages_.size()) reuse_from_ = 0;
-    std::shared_ptr<SharedMessage>& m = messages_[reuse_from_++];
-    // Only the router is running here, and only it holds a free object.
-    if (m.use_count() == 1) return m;
-  }
-  return messages_.emplace_back(std::make_shared<SharedMessage>());
+std::shared_ptr<SharedMessage> MessageRouter::store(OutgoingMessage& out, AgentId sender, std::uint64_t sent_step, double sent_at) {
+  const std::shared_ptr<SharedMessage> stored = [&] {
+    // Messages are released in about the order they were sent, so the oldest objects are
+    // looked at first; a few looks bound the cost when many are still in flight.
+    for (int look = 0; look < 4 && !messages_.empty(); ++look) {
+      if (reuse_from_ >= messages_.size()) reuse_from_ = 0;
+      std::shared_ptr<SharedMessage>& m = messages_[reuse_from_++];
+      // Only the router is running here, and only it holds a free object.
+      if (m.use_count() == 1) return m;
+    }
+    return messages_.emplace_back(std::make_shared<SharedMessage>());
+  }();
+  stored->sender = sender;
+  stored->topic = out.topic;
+  stored->type_hash = out.type_hash;
+  stored->sent_at = sent_at;
+  stored->sent_step = sent_step;
+  stored->bytes.swap(out.bytes);  // both keep a buffer with capacity
+  return stored;
 }
 
 std::string_view MessageRouter::topic_name(std::uint32_t topic) {
@@ -154,13 +169,7 @@ void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_
   stats_.agents[sender].sent += 1;
   stats_.agents[sender].bytes_sent += out.bytes.size();
   stats_.bytes_sent += out.bytes.size();
-  const std::shared_ptr<SharedMessage> stored = fresh_message();
-  stored->sender = sender;
-  stored->topic = out.topic;
-  stored->type_hash = out.type_hash;
-  stored->sent_at = sent_at;
-  stored->sent_step = sent_step;
-  stored->bytes.swap(out.bytes);  // both keep a buffer with capacity
+  const std::shared_ptr<SharedMessage> stored = store(out, sender, sent_step, sent_at);
   const MessageInfo info{next_id_++,  sender, out.broadcast, topic_name(out.topic), type_name(out.type_hash), stored->bytes,
                          sent_at, sent_step};
   if (keep_events_)
@@ -246,13 +255,7 @@ void MessageRouter::publish(Outbox& outbox, AgentId sender, std::uint64_t sent_s
   const std::size_t n = views_.size();
   for (OutgoingMessage& out : outbox) {
     ++stats_.world_sent;
-    const std::shared_ptr<SharedMessage> stored = fresh_message();
-    stored->sender = sender;
-    stored->topic = out.topic;
-    stored->type_hash = out.type_hash;
-    stored->sent_at = sent_at;
-    stored->sent_step = sent_step;
-    stored->bytes.swap(out.bytes);
+    const std::shared_ptr<SharedMessage> stored = store(out, sender, sent_step, sent_at);
     const auto deliver_to = [&](AgentId r) { schedule_.add(sent_step + 1, {r, stored, 0, {}}); };
     if (out.broadcast) {
       for (AgentId r = 0; r < n; ++r) deliver_to(r);
@@ -267,13 +270,12 @@ void MessageRouter::publish(Outbox& outbox, AgentId sender, std::uint64_t sent_s
 void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step, double time) {
   for (AgentId r : receivers_) mailboxes[r].inbox = {};
   receivers_.clear();
-  due_.clear();
-  schedule_.for_each_due(step, [&](Pending& p) {
+  schedule_.take_due(step, due_);
+  for (const Pending& p : due_) {
     const SharedMessage& m = *p.message;
     if (m.sender >= views_.size()) {
       ++stats_.world_delivered;
-      due_.push_back(std::move(p));
-      return;
+      continue;
     }
     --stats_.in_flight;
     ++stats_.delivered;
@@ -285,8 +287,7 @@ void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step,
     if (keep_events_)
       events_.push_back({MessageEvent::Kind::delivered, p.id, m.sender, p.receiver, topic_name(m.topic), type_name(m.type_hash),
                          m.bytes.size(), m.sent_step, step, -1, {}, p.reception});
-    due_.push_back(std::move(p));
-  });
+  }
   filling_ ^= 1;
   MessageList& list = inboxes_[filling_];
   list.clear();

@@ -125,9 +125,9 @@ private:
   class Schedule {
   public:
     void add(std::uint64_t step, Pending p);
-    // The deliveries due at `step` or before, oldest step first; then release_due().
-    template <class Visit>
-    void for_each_due(std::uint64_t step, Visit&& visit);
+    // Moves the deliveries due at `step` or before into `out` (emptied first), oldest step
+    // first; a single due step's by swapping buffers, with no copy.
+    void take_due(std::uint64_t step, std::vector<Pending>& out);
 
   private:
     std::uint64_t first_ = 0;  // the step of buckets_.front()
@@ -140,8 +140,9 @@ private:
   void drop(const MessageInfo& message, AgentId receiver, std::size_t stage, std::string_view reason);
   // The link from sender to receiver as the receiver learns it, from the routing step's states.
   Reception reception(AgentId sender, AgentId receiver, double rssi) const;
-  // A message object no receiver holds any more, else a new one.
-  std::shared_ptr<SharedMessage> fresh_message();
+  // `out` as a message on its way (its bytes taken, not copied), in an object no receiver holds
+  // any more, else a new one.
+  std::shared_ptr<SharedMessage> store(OutgoingMessage& out, AgentId sender, std::uint64_t sent_step, double sent_at);
   std::string_view topic_name(std::uint32_t topic);
   std::string_view type_name(std::uint64_t hash);
 
@@ -169,7 +170,7 @@ private:
   std::vector<AgentId> receivers_;        // whose inbox the last delivery set
   std::vector<Candidate> candidates_;
   std::vector<std::shared_ptr<SharedMessage>> messages_;  // every message object, in use or not
-  std::size_t reuse_from_ = 0;                             // where fresh_message() looks next
+  std::size_t reuse_from_ = 0;                             // where store() looks for a free object next
   std::vector<std::string_view> topic_names_;              // by topic id, from the directory
   std::vector<std::pair<std::uint64_t, std::string_view>> type_names_;
   std::uint64_t next_id_ = 0;
