@@ -26,6 +26,7 @@
 // runs are printed. BENCH_WAIT_IDLE=1 waits before each run until the CPUs were >= 90% idle
 // over 3 s (at most 5 minutes), as bench_processes.sh does.
 #include "engine.hpp"
+#include "measure.hpp"
 
 #include <fmt/format.h>
 
@@ -185,36 +186,12 @@ struct Figures {
 };
 
 std::string median_range(std::vector<double> v, const std::string& f) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  const double m = n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
-  if (n == 1) return fmt::format(fmt::runtime(f), m);
+  const double m = bench::sorted_median(v);
+  if (v.size() == 1) return fmt::format(fmt::runtime(f), m);
   // The unit once, after the range: format the bounds without it.
   const std::string number = f.substr(0, f.find('}') + 1), unit = f.substr(f.find('}') + 1);
   return fmt::format(fmt::runtime(number), m) + " (" + fmt::format(fmt::runtime(number), v.front()) + "-" +
          fmt::format(fmt::runtime(number), v.back()) + ")" + unit;
-}
-
-// Until the machine was >= 90% idle over 3 s, or 5 minutes have passed.
-void wait_idle() {
-  auto read = [](std::uint64_t& total, std::uint64_t& idle) {
-    std::ifstream stat("/proc/stat");
-    std::string cpu;
-    stat >> cpu;
-    std::uint64_t v[8] = {};
-    for (auto& x : v) stat >> x;
-    total = 0;
-    for (auto x : v) total += x;
-    idle = v[3];
-  };
-  for (int n = 0; n < 100; ++n) {
-    std::uint64_t t0, i0, t1, i1;
-    read(t0, i0);
-    std::this_thread::sleep_for(std::chrono::seconds(3));
-    read(t1, i1);
-    if ((i1 - i0) * 100 >= 90 * (t1 - t0)) return;
-  }
-  fmt::print(stderr, "bench_beacons: the machine stayed busy; measuring anyway\n");
 }
 
 void startup(Figures& f) {
@@ -335,7 +312,7 @@ int main(int argc, char** argv) {
   const bool wait = std::getenv("BENCH_WAIT_IDLE") && std::string(std::getenv("BENCH_WAIT_IDLE")) == "1";
   Figures f;
   for (int run = 1; run <= runs; ++run) {
-    if (wait) wait_idle();
+    if (wait) bench::wait_idle("bench_beacons");
     if (runs > 1) fmt::print("run {}\n", run);
     // Start-up first, while no plugin of the run has been loaded yet.
     if (wants("startup")) startup(f);

@@ -33,6 +33,7 @@
 // BENCH_WAIT_IDLE=1 waits before each run until the CPUs were >= 90% idle over 3 s.
 #include "channel_chain.hpp"
 #include "engine.hpp"
+#include "measure.hpp"
 #include "message_router.hpp"
 #include "state_database.hpp"
 
@@ -333,33 +334,9 @@ std::string line(const std::string& name, const Result& r) {
 }
 
 std::string median_range(std::vector<double> v, const char* f) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  const double m = n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
-  if (n == 1) return fmt::format(fmt::runtime(f), m);
+  const double m = bench::sorted_median(v);
+  if (v.size() == 1) return fmt::format(fmt::runtime(f), m);
   return fmt::format(fmt::runtime(f), m) + " (" + fmt::format(fmt::runtime(f), v.front()) + " to " + fmt::format(fmt::runtime(f), v.back()) + ")";
-}
-
-// Until the machine was >= 90% idle over 3 s, or 5 minutes have passed.
-void wait_idle() {
-  auto read = [](std::uint64_t& total, std::uint64_t& idle) {
-    std::ifstream stat("/proc/stat");
-    std::string cpu;
-    stat >> cpu;
-    std::uint64_t v[8] = {};
-    for (auto& x : v) stat >> x;
-    total = 0;
-    for (auto x : v) total += x;
-    idle = v[3];
-  };
-  for (int n = 0; n < 100; ++n) {
-    std::uint64_t t0, i0, t1, i1;
-    read(t0, i0);
-    std::this_thread::sleep_for(std::chrono::seconds(3));
-    read(t1, i1);
-    if ((i1 - i0) * 100 >= 90 * (t1 - t0)) return;
-  }
-  fmt::print(stderr, "bench_channels: the machine stayed busy; measuring anyway\n");
 }
 
 void make_setup(Setup& s, std::size_t n, double side, PluginLoader& plugins) {
@@ -404,7 +381,7 @@ int main(int argc, char** argv) {
 
   Table table;
   for (int run = 1; run <= runs; ++run) {
-    if (wait) wait_idle();
+    if (wait) bench::wait_idle("bench_channels");
     if (runs > 1) fmt::print("run {}\n", run);
     for (const Case& c : cases) {
       if (!wanted(c)) continue;
