@@ -178,7 +178,7 @@ struct Lane {
     world = std::make_unique<WorldConfig>(s.world);
     world->communication = small.communication;
     world->obstacles = small.obstacles;
-    router = std::make_unique<MessageRouter>(*world, *s.database, *s.directory, s.topics, ChannelChain(*world, *s.plugins));
+    router = std::make_unique<MessageRouter>(*world, *s.database, *s.directory, s.topics, ChannelChains(*world, *s.plugins));
   }
 
   // (message, receiver) pairs the chain was offered so far (delivered, dropped or in flight).

@@ -12,6 +12,9 @@ int main(int argc, char** argv) {
   ascari::TraceSummaryOptions options;
   app.add_option("TRACE", file, "the trace (CSV)")->required()->check(CLI::ExistingFile);
   app.add_option("--bin", options.bin, "seconds per line of the over-time table")->default_str("1")->check(CLI::PositiveNumber);
+  app.add_option("--distance-bin", options.distance_bin, "metres per line of the by-distance table")
+      ->default_str("1")
+      ->check(CLI::PositiveNumber);
   app.add_option("--links", options.links, "how many links to list, lowest delivery ratio first")->default_str("10");
   CLI11_PARSE(app, argc, argv);
   std::ifstream in(file);

@@ -30,7 +30,8 @@ ascari_add_test(test_config config/test_world_loader.cpp config/test_bad_configs
 ascari_add_test(test_engine server/test_engine.cpp server/test_cli.cpp server/test_ground_truth.cpp server/test_world_plugins.cpp)
 add_dependencies(test_engine ascari-trace ascari-launch ascari-agent beacon range drop)
 ascari_add_test(test_wire comm/test_wire.cpp comm/test_publication.cpp)
-ascari_add_test(test_channels channels/test_channel_models.cpp channels/test_channel_runs.cpp channels/allocation_counter.cpp)
+ascari_add_test(test_channels channels/test_channel_models.cpp channels/test_channel_runs.cpp channels/test_topic_chains.cpp
+  channels/allocation_counter.cpp)
 add_dependencies(test_channels ideal range drop delay bandwidth burst_loss radio schedule line_of_sight beacon)
 ascari_add_test(test_transceiver comm/test_transceiver.cpp)
 ascari_add_test(test_messaging comm/test_messaging.cpp)

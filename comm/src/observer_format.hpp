@@ -122,7 +122,7 @@ struct World {
   std::vector<double> bounds;   // empty, or xmin, ymin, xmax, ymax (the BOUNDS world variable)
   std::vector<Behavior> behaviors;
   std::vector<Agent> agents;
-  std::vector<Stage> channel;   // the COMMUNICATION chain
+  std::vector<Stage> channel;   // the COMMUNICATION chain whose filter snapshots show (WorldConfig::linked_chain())
   std::vector<Stage> world_plugins;  // WORLD_PLUGINS: drawing layers of agent index N + k are the k-th's
   std::vector<Obstacle> obstacles;
   template <class Archive> void serialize(Archive& a) {

@@ -62,6 +62,13 @@ struct ChannelStageConfig {
   std::vector<std::pair<std::string, SourceLocation>> keys;  // each parameter key and where it is
 };
 
+// A topic with a chain of its own (COMMUNICATION given per topic).
+struct TopicChannelConfig {
+  std::string topic;
+  SourceLocation where;  // of the topic's key
+  std::vector<ChannelStageConfig> stages;  // empty: ideal delivery on this topic
+};
+
 struct WorldConfig {
   std::string file;                 // as named by the user, for messages
   std::filesystem::path directory;  // the config's folder, first in the plugin search path
@@ -81,11 +88,15 @@ struct WorldConfig {
   std::vector<std::string> agent_names;  // of `agents`, in order: what AgentSetup::agents() shows
   // Whom messages can come from: the agents, then each world plugin as "world/PLUGIN".
   std::vector<std::string> sender_names;
-  std::vector<ChannelStageConfig> communication;  // empty: ideal delivery
+  std::vector<ChannelStageConfig> communication;  // the chain of every topic without its own; empty: ideal delivery
+  std::vector<TopicChannelConfig> topic_communication;  // the topics with their own chain
   std::vector<ChannelStageConfig> world_plugins;  // WORLD_PLUGINS, the same shape: a plugin and its parameters
   std::vector<Obstacle> obstacles;
   std::vector<std::string> warnings;  // "file:line:column: warning: ..."
 
+  // The chain whose filter observers draw as links: the default chain, or without stages in it
+  // the first topic's that has some.
+  const std::vector<ChannelStageConfig>& linked_chain() const;
   double control_period() const { return static_cast<double>(control_every) * time_step; }
   std::uint64_t steps_for(double seconds) const;
   // Union of the state names of the agents' behaviours, in order of first appearance.

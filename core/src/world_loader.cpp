@@ -665,9 +665,24 @@ private:
   }
 
   // ---- agents -----------------------------------------------------------------------------
-  // COMMUNICATION: a list of stages, each `plugin: NAME` and that plugin's parameters.
+  // COMMUNICATION: one chain for every topic, or a map from topic names (and `default`, the
+  // chain of the topics not named) to chains.
   void read_communication(const std::vector<Field>& fields) {
-    world_.communication = read_plugin_list(fields, "COMMUNICATION", "channel stage", "channel");
+    const Field* f = find(fields, "COMMUNICATION");
+    if (!f || !f->value.IsMap()) {
+      world_.communication = read_plugin_list(fields, "COMMUNICATION", "channel stage", "channel");
+      return;
+    }
+    for (const Field& topic : fields_of(f->value)) {
+      if (topic.key.empty()) fail(topic.key_node, "COMMUNICATION: expected a topic name or 'default', got an empty text");
+      const std::string key = "COMMUNICATION: " + topic.key;
+      std::vector<ChannelStageConfig> chain = read_plugin_list(topic.value, key, "channel stage", "channel");
+      if (topic.key == "default") {
+        world_.communication = std::move(chain);
+      } else {
+        world_.topic_communication.push_back({topic.key, at(topic.key_node), std::move(chain)});
+      }
+    }
   }
   void read_world_plugins(const std::vector<Field>& fields) {
     world_.world_plugins = read_plugin_list(fields, "WORLD_PLUGINS", "world plugin", "world plugin");
@@ -684,13 +699,16 @@ private:
   // A list of `- plugin: NAME` entries with the plugin's parameters.
   std::vector<ChannelStageConfig> read_plugin_list(const std::vector<Field>& fields, const char* key, const char* item_kind,
                                                    const std::string& owner) {
-    std::vector<ChannelStageConfig> out;
     const Field* f = find(fields, key);
-    if (!f) return out;
-    const std::string k = key;
-    if (!f->value.IsSequence())
-      fail(f->value, k + ": expected a list of " + item_kind + "s (- plugin: NAME, then its parameters), got " + kind_of(f->value));
-    for (const YAML::Node& item : f->value) {
+    if (!f) return {};
+    return read_plugin_list(f->value, key, item_kind, owner);
+  }
+  std::vector<ChannelStageConfig> read_plugin_list(const YAML::Node& list, const std::string& k, const char* item_kind,
+                                                   const std::string& owner) {
+    std::vector<ChannelStageConfig> out;
+    if (!list.IsSequence())
+      fail(list, k + ": expected a list of " + item_kind + "s (- plugin: NAME, then its parameters), got " + kind_of(list));
+    for (const YAML::Node& item : list) {
       if (!item.IsMap()) fail(item, k + ": expected a " + item_kind + " (plugin: NAME and its parameters), got " + kind_of(item));
       const std::vector<Field> sf = fields_of(item);
       const Field* plugin = find(sf, "plugin");
@@ -888,6 +906,13 @@ private:
 };
 
 }  // namespace
+
+const std::vector<ChannelStageConfig>& WorldConfig::linked_chain() const {
+  if (!communication.empty()) return communication;
+  for (const TopicChannelConfig& t : topic_communication)
+    if (!t.stages.empty()) return t.stages;
+  return communication;
+}
 
 std::uint64_t WorldConfig::steps_for(double seconds) const {
   return static_cast<std::uint64_t>(std::llround(seconds / time_step));

@@ -16,7 +16,7 @@ unsigned choose_thread_count(unsigned requested, std::size_t agents) {
 
 Engine::Engine(const WorldConfig& world, PluginLoader& plugins, unsigned threads, std::vector<bool> remote)
     : world_(&world), database_(world), directory_(world.sender_names), mailboxes_(world.agents.size()),
-      router_(world, database_, directory_, topics_, ChannelChain(world, plugins)), pool_(choose_thread_count(threads, world.agents.size())),
+      router_(world, database_, directory_, topics_, ChannelChains(world, plugins)), pool_(choose_thread_count(threads, world.agents.size())),
       ground_truth_(database_, world.collision_distance) {
   remote.resize(world.agents.size(), false);
   for (const BehaviorConfig& b : world.behaviors) models_.push_back(std::make_shared<const BehaviorModel>(b, world, plugins));

@@ -17,9 +17,17 @@ constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
 MessageRouter::MessageRouter(const WorldConfig& world, const StateDatabase& database, const AgentDirectory& agents,
-                             const TopicDirectory& topics, ChannelChain chain)
-    : world_(&world), agents_(&agents), topics_(&topics), chain_(std::move(chain)), views_(database.size()), tables_(chain_.size()) {
+                             const TopicDirectory& topics, ChannelChains chains)
+    : world_(&world), agents_(&agents), topics_(&topics), views_(database.size()) {
   stats_.agents.resize(database.size());
+  for (ChannelChain& c : chains.all()) {
+    const std::size_t stages = c.size();
+    chains_.push_back({std::move(c), std::vector<FilterTable>(stages), {}, stats_.stages.size()});
+    for (std::size_t k = 0; k < stages; ++k) stats_.stages.push_back({chains_.back().stages.name(k), chains_.back().stages.topic(), 0, {}});
+  }
+  const std::vector<ChannelStageConfig>& linked = world.linked_chain();
+  for (std::size_t c = 0; c < world.topic_communication.size(); ++c)
+    if (&linked == &world.topic_communication[c].stages) linked_ = c + 1;
   for (const Obstacle& o : world.obstacles) {
     const std::size_t n = o.points.size();
     for (std::size_t k = 0; k + 1 < n + (o.closed ? 1 : 0); ++k) {
@@ -28,7 +36,6 @@ MessageRouter::MessageRouter(const WorldConfig& world, const StateDatabase& data
       walls_.push_back({a.x, a.y, b.x, b.y});
     }
   }
-  for (std::size_t k = 0; k < chain_.size(); ++k) stats_.stages.push_back({chain_.name(k), 0, {}});
   for (std::size_t i = 0; i < database.size(); ++i) {
     AgentView& v = views_[i];
     v.name = &database.agent(i).name;
@@ -55,17 +62,36 @@ AgentStates MessageRouter::states_now(const StateDatabase& database) {
   return {database.time(), database.step(), views_, {}, walls_};
 }
 
-void MessageRouter::update_filters(const StateDatabase& database) {
+void MessageRouter::update_filters(Chain& chain, const StateDatabase& database) {
   AgentStates states = states_now(database);
-  states.senders = senders_;
-  for (std::size_t k = 0; k < chain_.size(); ++k) {
+  states.senders = chain.senders;
+  for (std::size_t k = 0; k < chain.stages.size(); ++k) {
     if (k == 0) {
-      tables_[0].reset(views_.size());
+      chain.tables[0].reset(views_.size());
     } else {
-      tables_[k].assign(tables_[k - 1]);
+      chain.tables[k].assign(chain.tables[k - 1]);
     }
-    chain_.stage(k).updateFilter(states, tables_[k]);
+    running_.second = k;
+    chain.stages.stage(k).updateFilter(states, chain.tables[k]);
   }
+}
+
+MessageRouter::Chain& MessageRouter::chain_of(std::uint32_t topic) {
+  while (chain_by_topic_.size() <= topic) {
+    const std::string_view name = topic_name(static_cast<std::uint32_t>(chain_by_topic_.size()));
+    std::uint32_t index = 0;
+    for (std::uint32_t c = 1; c < chains_.size() && index == 0; ++c)
+      if (chains_[c].stages.topic() == name) index = c;
+    chain_by_topic_.push_back(index);
+  }
+  return chains_[chain_by_topic_[topic]];
+}
+
+void MessageRouter::fail(const std::exception& e, std::uint64_t step) const {
+  const auto [c, k] = running_;
+  const ChannelChain& chain = chains_[c].stages;
+  throw ChannelError("channel '" + chain.name(k) + "' (stage " + std::to_string(k + 1) + " of COMMUNICATION" +
+                     (chain.topic().empty() ? "" : ": " + chain.topic()) + ") failed at step " + std::to_string(step) + ": " + e.what());
 }
 
 void MessageRouter::Schedule::add(std::uint64_t step, Pending p) {
@@ -132,7 +158,9 @@ std::string_view MessageRouter::type_name(std::uint64_t hash) {
   return type_names_.emplace_back(hash, topics_->type_name(hash)).second;
 }
 
-void MessageRouter::drop(const MessageInfo& message, AgentId receiver, std::size_t stage, std::string_view reason) {
+void MessageRouter::drop(const Chain& chain, const MessageInfo& message, AgentId receiver, std::size_t k, std::string_view reason,
+                         double rssi) {
+  const std::size_t stage = chain.first_stage + k;
   ++stats_.dropped;
   ++stats_.agents[message.sender].dropped;
   ++stats_.stages[stage].dropped;
@@ -142,7 +170,8 @@ void MessageRouter::drop(const MessageInfo& message, AgentId receiver, std::size
   ++known->second;
   if (keep_events_)
     events_.push_back({MessageEvent::Kind::dropped, message.id, message.sender, receiver, message.topic, message.type_name,
-                       message.bytes.size(), message.sent_step, message.sent_step, static_cast<int>(stage), known->first, {}});
+                       message.bytes.size(), message.sent_step, message.sent_step, static_cast<int>(stage), known->first,
+                       reception(message.sender, receiver, rssi)});
 }
 
 Reception MessageRouter::reception(AgentId sender, AgentId receiver, double rssi) const {
@@ -153,18 +182,36 @@ Reception MessageRouter::reception(AgentId sender, AgentId receiver, double rssi
 
 void MessageRouter::route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step,
                           double sent_at) {
-  senders_.clear();
-  for (std::size_t i = 0; i < mailboxes.size(); ++i)
-    if (!mailboxes[i].outbox.empty()) senders_.push_back(static_cast<AgentId>(i));
-  if (senders_.empty()) return;
-  update_filters(database);
-  for (AgentId i : senders_) {
-    for (OutgoingMessage& message : mailboxes[i].outbox) route_one(message, i, sent_step, sent_at);
-    mailboxes[i].outbox.clear();
+  try {
+    for (std::size_t c = 0; c < chains_.size(); ++c) {
+      running_ = {c, 0};
+      chains_[c].senders.clear();
+      chains_[c].stages.apply_changes(sent_at);
+    }
+    sending_.clear();
+    for (std::size_t i = 0; i < mailboxes.size(); ++i) {
+      if (mailboxes[i].outbox.empty()) continue;
+      sending_.push_back(static_cast<AgentId>(i));
+      for (const OutgoingMessage& message : mailboxes[i].outbox) {
+        std::vector<AgentId>& senders = chain_of(message.topic).senders;
+        if (senders.empty() || senders.back() != i) senders.push_back(static_cast<AgentId>(i));
+      }
+    }
+    if (sending_.empty()) return;
+    for (std::size_t c = 0; c < chains_.size(); ++c) {
+      running_.first = c;
+      if (!chains_[c].senders.empty()) update_filters(chains_[c], database);
+    }
+    for (AgentId i : sending_) {
+      for (OutgoingMessage& message : mailboxes[i].outbox) route_one(chain_of(message.topic), message, i, sent_step, sent_at);
+      mailboxes[i].outbox.clear();
+    }
+  } catch (const std::exception& e) {
+    fail(e, sent_step);
   }
 }
 
-void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_t sent_step, double sent_at) {
+void MessageRouter::route_one(Chain& chain, OutgoingMessage& out, AgentId sender, std::uint64_t sent_step, double sent_at) {
   ++stats_.sent;
   stats_.agents[sender].sent += 1;
   stats_.agents[sender].bytes_sent += out.bytes.size();
@@ -180,14 +227,16 @@ void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_
   // are not drops); a directed message to an agent the filter excludes is a drop by the stage
   // that excluded it.
   candidates_.clear();
+  ChannelChain& stages = chain.stages;
+  running_.first = static_cast<std::size_t>(&chain - chains_.data());
   const std::size_t n = views_.size();
   const bool from_real = !real_.empty() && real_[sender];
   if (out.broadcast) {
-    if (chain_.size() == 0 || tables_.back().hears_everyone(sender)) {
+    if (stages.size() == 0 || chain.tables.back().hears_everyone(sender)) {
       for (AgentId r = 0; r < n; ++r)
         if (r != sender) candidates_.push_back({r, true, 0.0, 0.0, nan});
     } else {
-      for (AgentId r : tables_.back().receivers(sender))
+      for (AgentId r : chain.tables.back().receivers(sender))
         if (r != sender) candidates_.push_back({r, true, 0.0, 0.0, nan});
     }
     if (from_real) std::erase_if(candidates_, [&](const Candidate& c) { return real_[c.receiver] != 0; });
@@ -195,11 +244,11 @@ void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_
     for (AgentId r : out.to) {
       if (r >= n) continue;  // to a world plugin: it hears every message on its topics anyway
       if (from_real && real_[r]) continue;
-      std::size_t excluded_by = chain_.size();
-      for (std::size_t k = 0; k < chain_.size() && excluded_by == chain_.size(); ++k)
-        if (!tables_[k].allows(sender, r)) excluded_by = k;
-      if (excluded_by < chain_.size()) {
-        drop(info, r, excluded_by, "filtered");
+      std::size_t excluded_by = stages.size();
+      for (std::size_t k = 0; k < stages.size() && excluded_by == stages.size(); ++k)
+        if (!chain.tables[k].allows(sender, r)) excluded_by = k;
+      if (excluded_by < stages.size()) {
+        drop(chain, info, r, excluded_by, "filtered");
       } else {
         candidates_.push_back({r, true, 0.0, 0.0, nan});
       }
@@ -212,12 +261,13 @@ void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_
   Verdict verdict;
   std::size_t alive = candidates_.size();
   double message_delay = 0, message_attenuation = 0;
-  for (std::size_t k = 0; k < chain_.size(); ++k) {
+  for (std::size_t k = 0; k < stages.size(); ++k) {
+    running_.second = k;
     verdict.reset(message_delay, message_attenuation);
-    chain_.stage(k).receive(info, verdict);
+    stages.stage(k).receive(info, verdict);
     if (verdict.dropped()) {
       for (const Candidate& c : candidates_)
-        if (c.alive) drop(info, c.receiver, k, verdict.reason());
+        if (c.alive) drop(chain, info, c.receiver, k, verdict.reason());
       alive = 0;
       break;
     }
@@ -228,11 +278,11 @@ void MessageRouter::route_one(OutgoingMessage& out, AgentId sender, std::uint64_
     for (Candidate& c : candidates_) {
       if (!c.alive) continue;
       verdict.reset(message_delay + c.delay, message_attenuation + c.attenuation, c.rssi);
-      chain_.stage(k).forward(info, c.receiver, verdict);
+      stages.stage(k).forward(info, c.receiver, verdict);
       if (verdict.dropped()) {
         c.alive = false;
         --alive;
-        drop(info, c.receiver, k, verdict.reason());
+        drop(chain, info, c.receiver, k, verdict.reason(), verdict.rssi());
       } else {
         c.delay = verdict.delay() - message_delay;
         c.attenuation = verdict.attenuation() - message_attenuation;

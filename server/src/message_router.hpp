@@ -16,6 +16,7 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,7 @@ struct AgentMessageStats {
 
 struct StageStats {
   std::string plugin;
+  std::string topic;  // the topic whose own chain it is in; empty in the default chain
   std::uint64_t dropped = 0;
   std::map<std::string, std::uint64_t, std::less<>> reasons;  // transparent: counted without a string per drop
 };
@@ -64,15 +66,23 @@ struct MessageEvent {
   std::size_t bytes = 0;
   std::uint64_t sent_step = 0;
   std::uint64_t step = 0;     // when it happened: the sending step, or the step a delivery became readable
-  int stage = -1;             // dropped: the index of the stage in the chain
+  int stage = -1;             // dropped: the stage's index in MessageStats::stages
   std::string_view reason;    // dropped: valid for the whole run
-  Reception reception = {};   // delivered: what the receiver learnt of the link (offset, RSSI, ...)
+  // What the receiver learnt of the link (offset, RSSI, ...) when delivered; for a drop what it
+  // would have (the offset from the routing step's states, the RSSI a stage had set, if any).
+  Reception reception = {};
+};
+
+// A channel stage that failed during a run, named with its chain and the step.
+class ChannelError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
 };
 
 class MessageRouter {
 public:
   MessageRouter(const WorldConfig& world, const StateDatabase& database, const AgentDirectory& agents, const TopicDirectory& topics,
-                ChannelChain chain);
+                ChannelChains chains);
 
   // After step k's control laws ran and the world was integrated: route every outbox.
   void route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step, double sent_at);
@@ -96,11 +106,15 @@ public:
   }
   void clear_events() { events_.clear(); }
   const std::vector<MessageEvent>& events() const { return events_; }
-  // The agents that sent at the last route(), and whom each could reach as the stages'
-  // updateFilter() left it (null without stages: everyone): only those senders' rows are
-  // filled in. Valid until the next route().
-  std::span<const AgentId> senders() const { return senders_; }
-  const FilterTable* filter() const { return tables_.empty() ? nullptr : &tables_.back(); }
+  // For the chain observers draw links from (WorldConfig::linked_chain()): the agents that sent
+  // on its topics at the last route(), and whom each could reach as the stages' updateFilter()
+  // left it (null without stages: everyone); only those senders' rows are filled in. Valid
+  // until the next route().
+  std::span<const AgentId> senders() const { return chains_[linked_].senders; }
+  const FilterTable* filter() const {
+    const Chain& c = chains_[linked_];
+    return c.tables.empty() ? nullptr : &c.tables.back();
+  }
 
 private:
   struct Pending {
@@ -135,9 +149,21 @@ private:
     std::vector<std::vector<Pending>> spare_;
   };
 
-  void update_filters(const StateDatabase& database);
-  void route_one(OutgoingMessage& message, AgentId sender, std::uint64_t sent_step, double sent_at);
-  void drop(const MessageInfo& message, AgentId receiver, std::size_t stage, std::string_view reason);
+  // One COMMUNICATION chain with what the router keeps for it.
+  struct Chain {
+    ChannelChain stages;
+    std::vector<FilterTable> tables;  // cumulative: what stages 0..k let through
+    std::vector<AgentId> senders;     // the step's, on this chain's topics
+    std::size_t first_stage;          // where its stages are in MessageStats::stages
+  };
+
+  void update_filters(Chain& chain, const StateDatabase& database);
+  void route_one(Chain& chain, OutgoingMessage& message, AgentId sender, std::uint64_t sent_step, double sent_at);
+  void drop(const Chain& chain, const MessageInfo& message, AgentId receiver, std::size_t stage, std::string_view reason,
+            double rssi = Reception::unknown);
+  Chain& chain_of(std::uint32_t topic);
+  // A stage's exception as a ChannelError naming the stage and the step.
+  [[noreturn]] void fail(const std::exception& e, std::uint64_t step) const;
   // The link from sender to receiver as the receiver learns it, from the routing step's states.
   Reception reception(AgentId sender, AgentId receiver, double rssi) const;
   // `out` as a message on its way (its bytes taken, not copied), in an object no receiver holds
@@ -149,16 +175,18 @@ private:
   const WorldConfig* world_;
   const AgentDirectory* agents_;
   const TopicDirectory* topics_;
-  ChannelChain chain_;
+  std::vector<Chain> chains_;  // the default chain first, then the topics' own
+  std::size_t linked_ = 0;     // the chain of WorldConfig::linked_chain()
+  std::vector<std::uint32_t> chain_by_topic_;  // by topic id: the index in chains_, grown as topics appear
+  std::pair<std::size_t, std::size_t> running_{};  // the chain and stage called last, for errors
   std::vector<AgentView> views_;
   std::vector<std::pair<std::size_t, std::size_t>> xy_;  // per agent: indices of its x and y states
   // Per agent: the index of its theta state (its state's size when absent); apart from xy_, and
   // small, since routing reads it for one receiver after another.
   std::vector<std::uint32_t> theta_;
   std::vector<std::uint8_t> real_;  // per agent: 1 for a real agent (SIMULATED: 0); empty when none is
-  std::vector<AgentId> senders_;
+  std::vector<AgentId> sending_;  // the step's senders, on any topic
   std::vector<Wall> walls_;  // the world's obstacles, edge by edge
-  std::vector<FilterTable> tables_;  // cumulative: what stages 0..k let through
   Schedule schedule_;
   // The inboxes of the last two deliveries, agent after agent (a port sorts what it did not
   // take at the next step, so the older one must still be there then).

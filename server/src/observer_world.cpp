@@ -60,7 +60,7 @@ observer::World describe_world(const WorldConfig& world, const std::vector<bool>
     w.agents.push_back({a.name, static_cast<std::uint32_t>(a.behavior), a.area.radius, a.controller,
                         i < remote.size() && remote[i], settings(a.parameters)});
   }
-  for (const ChannelStageConfig& s : world.communication) w.channel.push_back({s.plugin, settings(s.parameters)});
+  for (const ChannelStageConfig& s : world.linked_chain()) w.channel.push_back({s.plugin, settings(s.parameters)});
   for (const ChannelStageConfig& s : world.world_plugins) w.world_plugins.push_back({s.plugin, settings(s.parameters)});
   for (const Obstacle& o : world.obstacles) w.obstacles.push_back({o.points, o.closed});
   return w;

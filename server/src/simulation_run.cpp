@@ -198,7 +198,7 @@ std::string summary_text(const RunSummary& s) {
     if (stage.dropped > 0) {
       std::string reasons;
       for (const auto& [reason, count] : stage.reasons) reasons += fmt::format("{}{} {}", reasons.empty() ? "" : ", ", count, reason);
-      text += fmt::format("\n  {} dropped {} ({})", stage.plugin, stage.dropped, reasons);
+      text += fmt::format("\n  {}{} dropped {} ({})", stage.topic.empty() ? "" : stage.topic + ": ", stage.plugin, stage.dropped, reasons);
     }
   return text + real_agents_text(s) + metrics_text(s);
 }
@@ -231,7 +231,13 @@ void write_stats_json(const std::filesystem::path& file, const RunSummary& s) {
   delay["max"] = m.delay_steps.empty() ? 0.0 : static_cast<double>(m.delay_steps.rbegin()->first) * s.time_step;
   j["message_delay"] = delay;
   nlohmann::ordered_json stages = nlohmann::ordered_json::array();
-  for (const StageStats& stage : m.stages) stages.push_back({{"plugin", stage.plugin}, {"dropped", stage.dropped}, {"reasons", stage.reasons}});
+  for (const StageStats& stage : m.stages) {
+    nlohmann::ordered_json entry = {{"plugin", stage.plugin}};
+    if (!stage.topic.empty()) entry["topic"] = stage.topic;
+    entry["dropped"] = stage.dropped;
+    entry["reasons"] = stage.reasons;
+    stages.push_back(std::move(entry));
+  }
   j["channel_stages"] = stages;
   nlohmann::ordered_json agents = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < m.agents.size() && m.sent > 0; ++i) {

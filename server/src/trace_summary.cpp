@@ -1,6 +1,7 @@
 #include "trace_summary.hpp"
 
 #include "csv.hpp"
+#include "trace_writer.hpp"
 
 #include <fmt/format.h>
 
@@ -22,7 +23,8 @@ struct Counts {
 }  // namespace
 
 std::string summarise_trace(std::istream& in, const std::string& file, const TraceSummaryOptions& options) {
-  const std::string expected_header = "time,step,event,message,topic,type,sender,receiver,bytes,delay,stage,reason";
+  const std::string expected_header = trace_header;
+  const std::size_t fields = static_cast<std::size_t>(std::count(expected_header.begin(), expected_header.end(), ',')) + 1;
   std::string line;
   if (!std::getline(in, line) || line != expected_header)
     throw std::runtime_error(file + ":1: not an ASCARI trace (expected the header " + expected_header + ")");
@@ -30,10 +32,11 @@ std::string summarise_trace(std::istream& in, const std::string& file, const Tra
   std::map<std::string, std::map<std::string, std::uint64_t>> stages;  // stage -> reason -> drops
   std::map<long long, Counts> bins;
   std::map<std::pair<std::string, std::string>, Counts> links;
+  std::map<long long, Counts> distances;  // by distance bin
   for (std::size_t number = 2; std::getline(in, line); ++number) {
     if (line.empty()) continue;
     const std::vector<std::string> f = csv_fields(line);
-    if (f.size() != 12) throw std::runtime_error(fmt::format("{}:{}: expected 12 fields, got {}", file, number, f.size()));
+    if (f.size() != fields) throw std::runtime_error(fmt::format("{}:{}: expected {} fields, got {}", file, number, fields, f.size()));
     double time = 0;
     try {
       time = std::stod(f[0]);
@@ -52,6 +55,16 @@ std::string summarise_trace(std::istream& in, const std::string& file, const Tra
       (delivered ? bin.delivered : bin.dropped) += 1;
       (delivered ? link.delivered : link.dropped) += 1;
       if (!delivered) ++stages[f[10]][f[11]];
+      if (!f[12].empty()) {
+        double d = 0;
+        try {
+          d = std::stod(f[12]);
+        } catch (const std::exception&) {
+          throw std::runtime_error(fmt::format("{}:{}: distance '{}' is not a number", file, number, f[12]));
+        }
+        Counts& at = distances[static_cast<long long>(std::floor(d / options.distance_bin))];
+        (delivered ? at.delivered : at.dropped) += 1;
+      }
     } else {
       throw std::runtime_error(fmt::format("{}:{}: unknown event '{}' (expected sent, delivered or dropped)", file, number, event));
     }
@@ -75,6 +88,12 @@ std::string summarise_trace(std::istream& in, const std::string& file, const Tra
   for (const auto& [k, c] : bins)
     out += fmt::format("  [{}, {}) s  sent {:>7}  delivered {:>8}  dropped {:>8}  ratio {:5.1f} %\n", static_cast<double>(k) * options.bin,
                        static_cast<double>(k + 1) * options.bin, c.sent, c.delivered, c.dropped, c.ratio());
+  if (!distances.empty()) {
+    out += fmt::format("by distance (bins of {} m):\n", options.distance_bin);
+    for (const auto& [k, c] : distances)
+      out += fmt::format("  [{}, {}) m  delivered {:>8}  dropped {:>8}  ratio {:5.1f} %\n", static_cast<double>(k) * options.distance_bin,
+                         static_cast<double>(k + 1) * options.distance_bin, c.delivered, c.dropped, c.ratio());
+  }
   std::vector<std::pair<std::pair<std::string, std::string>, Counts>> worst(links.begin(), links.end());
   std::stable_sort(worst.begin(), worst.end(), [](const auto& a, const auto& b) { return a.second.ratio() < b.second.ratio(); });
   if (worst.size() > options.links) worst.resize(options.links);

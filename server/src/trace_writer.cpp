@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -14,8 +15,14 @@ TraceWriter::TraceWriter(const std::filesystem::path& file, const StateDatabase&
     : file_(std::fopen(file.c_str(), "wb")), path_(file.string()), time_step_(time_step) {
   if (!file_) throw std::runtime_error("cannot write the trace file " + path_ + ": " + std::strerror(errno));
   for (std::size_t i = 0; i < database.size(); ++i) agents_.push_back(csv_field(database.agent(i).name));
-  for (std::size_t k = 0; k < stats.stages.size(); ++k) stages_.push_back(csv_field(std::to_string(k) + ":" + stats.stages[k].plugin));
-  buffer_ = "time,step,event,message,topic,type,sender,receiver,bytes,delay,stage,reason\n";
+  // "1:drop" is the second stage of the default chain; "telemetry/0:radio" the first of topic telemetry's own.
+  for (std::size_t k = 0; k < stats.stages.size(); ++k) {
+    const StageStats& stage = stats.stages[k];
+    std::size_t place = 0;
+    while (place < k && stats.stages[k - place - 1].topic == stage.topic) ++place;
+    stages_.push_back(csv_field((stage.topic.empty() ? "" : stage.topic + "/") + std::to_string(place) + ":" + stage.plugin));
+  }
+  buffer_ = std::string(trace_header) + "\n";
   flush();
 }
 
@@ -39,6 +46,11 @@ void TraceWriter::write(std::span<const MessageEvent> events) {
     buffer_ += ',';
     if (e.kind == MessageEvent::Kind::dropped) buffer_ += stages_[static_cast<std::size_t>(e.stage)] + "," + csv_field(e.reason);
     else buffer_ += ',';
+    buffer_ += ',';
+    const double distance = e.reception.distance();
+    if (e.kind != MessageEvent::Kind::sent && std::isfinite(distance)) fmt::format_to(std::back_inserter(buffer_), "{}", distance);
+    buffer_ += ',';
+    if (std::isfinite(e.reception.rssi)) fmt::format_to(std::back_inserter(buffer_), "{}", e.reception.rssi);
     buffer_ += '\n';
   }
   if (buffer_.size() > (1u << 20)) flush();

@@ -1,10 +1,12 @@
 // --trace FILE: one CSV line per message event, written as the run goes (docs/communication.md,
 // "Per-message traces"):
 //
-//   time,step,event,message,topic,type,sender,receiver,bytes,delay,stage,reason
+//   time,step,event,message,topic,type,sender,receiver,bytes,delay,stage,reason,distance,rssi
 //
 // `event` is sent, delivered or dropped; a sent line has the sender as receiver; `delay`
-// (seconds) is on delivered lines, `stage` ("index:plugin") and `reason` on dropped ones.
+// (seconds) is on delivered lines, `stage` ("index:plugin", "TOPIC/index:plugin" in a topic's
+// own chain) and `reason` on dropped ones. `distance` (m, from the states the channel saw) is on
+// delivered and dropped lines when both agents have x and y; `rssi` (dBm) where a stage set one.
 // `time` and `step` are when it happened: sending and dropping at the sending step, delivery
 // at the step the message became readable.
 #pragma once
@@ -19,6 +21,8 @@
 #include <vector>
 
 namespace ascari {
+
+inline constexpr const char* trace_header = "time,step,event,message,topic,type,sender,receiver,bytes,delay,stage,reason,distance,rssi";
 
 class TraceWriter {
 public:

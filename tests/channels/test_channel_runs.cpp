@@ -388,10 +388,10 @@ TEST(ChannelRuns, ScheduleEventErrorsNameTheirPlace) {
   EXPECT_NE(error("    - {from: 1, loss: 2}\n").find("loss: expected a probability between 0 and 1"), std::string::npos);
   EXPECT_NE(error("    - {from: 1, cut: [[a]]}\n").find("cut: expected a list of at least two groups"), std::string::npos);
   EXPECT_NE(error("    - {from: 2, until: 1, loss: 0.1}\n").find("until must come after from"), std::string::npos);
-  EXPECT_NE(error("    - {from: 1, loss: 0.1, cut: [[a], [b]]}\n").find("exactly one of cut and loss"), std::string::npos);
+  EXPECT_NE(error("    - {from: 1, loss: 0.1, cut: [[a], [b]]}\n").find("exactly one of cut, loss and set"), std::string::npos);
   const std::string unknown = error("    - {when: 1, loss: 0.1}\n");
   EXPECT_NE(unknown.find("s.yaml:"), std::string::npos) << unknown;
-  EXPECT_NE(unknown.find("unknown key 'when' (known: from, until, cut, loss)"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("unknown key 'when' (known: from, until, cut, loss, set)"), std::string::npos) << unknown;
 }
 
 // A trace accounts for every message: one line per send, one per pair delivered or dropped,
@@ -508,17 +508,21 @@ TEST(ChannelRuns, TheTraceHasEveryEventAndItsSummaryAgreesWithTheStats) {
   std::uint64_t sent = 0, delivered = 0, dropped = 0;
   while (std::getline(in, line)) {
     const std::vector<std::string> f = csv_fields(line);
-    ASSERT_EQ(f.size(), 12u) << line;
+    ASSERT_EQ(f.size(), 14u) << line;
+    EXPECT_EQ(f[13], "") << "no stage sets an RSSI";
     EXPECT_EQ(f[4], "beacon");
     if (f[2] == "sent") ++sent;
     if (f[2] == "delivered") {
       ++delivered;
       EXPECT_GE(std::stod(f[9]), 0.01);
+      EXPECT_LE(std::stod(f[12]), 6.0) << "within range: the largest radius is 6 m";
     }
+    if (f[2] == "sent") EXPECT_EQ(f[12], "");
     if (f[2] == "dropped") {
       ++dropped;
       EXPECT_EQ(f[10], "1:drop");
       EXPECT_EQ(f[11], "random loss");
+      EXPECT_LE(std::stod(f[12]), 6.0);
     }
   }
   EXPECT_EQ(sent, s.sent);
@@ -533,12 +537,14 @@ TEST(ChannelRuns, TheTraceHasEveryEventAndItsSummaryAgreesWithTheStats) {
   EXPECT_NE(summary.find("1:drop"), std::string::npos) << summary;
   EXPECT_NE(summary.find("[1, 1.5) s"), std::string::npos) << summary;
   EXPECT_NE(summary.find("links (sender -> receiver), 3 lowest delivery ratio first"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("by distance (bins of 1 m):\n  [0, 1) m"), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("[6, 7) m"), std::string::npos) << "nothing beyond range" << summary;
 
-  std::istringstream bad("time,step,event,message,topic,type,sender,receiver,bytes,delay,stage,reason\n0,0,sent,0,t\n");
+  std::istringstream bad("time,step,event,message,topic,type,sender,receiver,bytes,delay,stage,reason,distance,rssi\n0,0,sent,0,t\n");
   try {
     summarise_trace(bad, "bad.csv", {});
     FAIL() << "a short line was accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_STREQ(e.what(), "bad.csv:2: expected 12 fields, got 5");
+    EXPECT_STREQ(e.what(), "bad.csv:2: expected 14 fields, got 5");
   }
 }

@@ -312,7 +312,7 @@ TEST(Messaging, AReceiverLearnsTheOffsetHeadingAndRssiTheSameInThreadsAndProcess
   StateDatabase database(world);
   const AgentDirectory directory(world.sender_names);
   TopicDirectory topics;
-  MessageRouter router(world, database, directory, topics, ChannelChain(world, plugins));
+  MessageRouter router(world, database, directory, topics, ChannelChains(world, plugins));
   const std::size_t n = database.size();
   std::vector<Mailbox> mailboxes(n);
   std::vector<std::unique_ptr<MailboxPort>> ports;

@@ -66,7 +66,7 @@ TEST(PluginLoader, RefusesALibraryWithoutTheEntryPoint) {
 TEST(PluginLoader, RefusesAnAbiMismatch) {
   PluginLoader plugins = loader();
   const std::string e = error_of([&] { plugins.create<ControlLaw>("wrong_abi"); });
-  EXPECT_NE(e.find("was built for plugin ABI 1002, this ASCARI has ABI 2: rebuild it"), std::string::npos) << e;
+  EXPECT_NE(e.find("was built for plugin ABI 1003, this ASCARI has ABI 3: rebuild it"), std::string::npos) << e;
 }
 
 TEST(PluginLoader, RefusesTheWrongKind) {

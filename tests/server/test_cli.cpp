@@ -27,7 +27,7 @@ std::string write_config(const std::string& name, const std::string& text) {
 TEST(ServerCli, VersionAndHelp) {
   const ProcessResult v = run({server, "--version"});
   EXPECT_EQ(v.exit_code, 0);
-  EXPECT_NE(v.out.find("ascari-server 0.1.0 (plugin ABI 2)"), std::string::npos) << v.out;
+  EXPECT_NE(v.out.find("ascari-server 0.1.0 (plugin ABI 3)"), std::string::npos) << v.out;
   const ProcessResult h = run({server, "--help"});
   EXPECT_EQ(h.exit_code, 0);
   for (const char* flag : {"--duration", "--rtf", "--seed", "--record", "--stats", "--threads", "--quiet", "--check", "--list-plugins"})
@@ -180,7 +180,7 @@ WORLD:
   std::istringstream lines(read_file(trace));
   std::string line;
   std::getline(lines, line);
-  EXPECT_EQ(line, "time,step,event,message,topic,type,sender,receiver,bytes,delay,stage,reason");
+  EXPECT_EQ(line, "time,step,event,message,topic,type,sender,receiver,bytes,delay,stage,reason,distance,rssi");
   std::set<std::string> sent;
   std::uint64_t delivered = 0, dropped = 0;
   while (std::getline(lines, line)) {

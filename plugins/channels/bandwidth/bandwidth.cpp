@@ -98,12 +98,19 @@ public:
   }
 
   void init(const ascari::ChannelSetup& setup) override {
-    parameters_.sender_rate = non_negative(setup.parameters, "sender_rate", parameters_.sender_rate, "bytes/s");
-    parameters_.receiver_rate = non_negative(setup.parameters, "receiver_rate", parameters_.receiver_rate, "bytes/s");
-    parameters_.queue = non_negative(setup.parameters, "queue", parameters_.queue, "bytes");
-    parameters_.overhead = non_negative(setup.parameters, "overhead", parameters_.overhead, "bytes");
-    senders_.assign(parameters_.sender_rate > 0 ? setup.agents : 0, RateQueue{});
-    receivers_.assign(parameters_.receiver_rate > 0 ? setup.agents : 0, RateQueue{});
+    agents_ = setup.agents;
+    change(setup.parameters);
+  }
+  // Queues keep their backlog across a change: messages already queued finish when they were
+  // due, later ones go at the new rate. A rate changed to 0 (unlimited) lets later messages
+  // pass without queueing; from 0 to a rate, the queues start empty.
+  void change(const ascari::Parameters& changed) override {
+    parameters_.sender_rate = non_negative(changed, "sender_rate", parameters_.sender_rate, "bytes/s");
+    parameters_.receiver_rate = non_negative(changed, "receiver_rate", parameters_.receiver_rate, "bytes/s");
+    parameters_.queue = non_negative(changed, "queue", parameters_.queue, "bytes");
+    parameters_.overhead = non_negative(changed, "overhead", parameters_.overhead, "bytes");
+    if (parameters_.sender_rate > 0 && senders_.empty()) senders_.assign(agents_, RateQueue{});
+    if (parameters_.receiver_rate > 0 && receivers_.empty()) receivers_.assign(agents_, RateQueue{});
   }
 
   void receive(const ascari::MessageInfo& message, ascari::Verdict& verdict) override {
@@ -137,6 +144,7 @@ private:
   }
 
   BandwidthParameters parameters_;
+  std::size_t agents_ = 0;
   std::vector<RateQueue> senders_, receivers_;
 };
 

@@ -52,11 +52,15 @@ public:
   }
 
   void init(const ascari::ChannelSetup& setup) override {
-    parameters_.p_good_bad = setup.parameters.number_in("p_good_bad", parameters_.p_good_bad, 0.0, 1.0);
-    parameters_.p_bad_good = setup.parameters.number_in("p_bad_good", parameters_.p_bad_good, 0.0, 1.0);
-    parameters_.loss_good = setup.parameters.number_in("loss_good", parameters_.loss_good, 0.0, 1.0);
-    parameters_.loss_bad = setup.parameters.number_in("loss_bad", parameters_.loss_bad, 0.0, 1.0);
+    change(setup.parameters);
     random_ = ascari::LinkRandom(setup.seed);
+  }
+  // Links keep their state (good or bad) across a change.
+  void change(const ascari::Parameters& changed) override {
+    parameters_.p_good_bad = changed.number_in("p_good_bad", parameters_.p_good_bad, 0.0, 1.0);
+    parameters_.p_bad_good = changed.number_in("p_bad_good", parameters_.p_bad_good, 0.0, 1.0);
+    parameters_.loss_good = changed.number_in("loss_good", parameters_.loss_good, 0.0, 1.0);
+    parameters_.loss_bad = changed.number_in("loss_bad", parameters_.loss_bad, 0.0, 1.0);
   }
 
   void forward(const ascari::MessageInfo& message, ascari::AgentId receiver, ascari::Verdict& verdict) override {

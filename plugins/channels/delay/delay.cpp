@@ -59,9 +59,12 @@ public:
   }
 
   void init(const ascari::ChannelSetup& setup) override {
-    parameters_.mean = non_negative_seconds(setup.parameters, "mean", parameters_.mean);
-    parameters_.jitter = non_negative_seconds(setup.parameters, "jitter", parameters_.jitter);
+    change(setup.parameters);
     random_ = ascari::LinkRandom(setup.seed);
+  }
+  void change(const ascari::Parameters& changed) override {
+    parameters_.mean = non_negative_seconds(changed, "mean", parameters_.mean);
+    parameters_.jitter = non_negative_seconds(changed, "jitter", parameters_.jitter);
   }
 
   void forward(const ascari::MessageInfo& message, ascari::AgentId receiver, ascari::Verdict& verdict) override {

@@ -37,8 +37,11 @@ public:
   }
 
   void init(const ascari::ChannelSetup& setup) override {
-    parameters_.probability = setup.parameters.number_in("probability", parameters_.probability, 0.0, 1.0);
+    change(setup.parameters);
     random_ = ascari::LinkRandom(setup.seed);
+  }
+  void change(const ascari::Parameters& changed) override {
+    parameters_.probability = changed.number_in("probability", parameters_.probability, 0.0, 1.0);
   }
 
   void forward(const ascari::MessageInfo& message, ascari::AgentId receiver, ascari::Verdict& verdict) override {

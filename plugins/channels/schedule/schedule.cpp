@@ -9,16 +9,26 @@
 //                              stage ("filtered").
 //   loss: P                    every (message, receiver) pair is lost with probability P
 //                              ("scheduled loss"), on top of whatever else the chain does.
+//   set: {STAGE: {NAME: VALUE, ...}, ...}
+//                              from `from` on, the stage of plugin STAGE in the same chain
+//                              takes these parameters (no `until`: a later `set` restores).
+//                              Checked at load: the stage, its parameter names and values.
 //
-// Example: a partition between two teams from t = 10 s to 20 s, and a lossier channel from 30 s:
+// Example: a partition between two teams from t = 10 s to 20 s, a lossier channel from 30 s,
+// and the drop stage's probability raised from 0.1 to 0.5 between 40 s and 60 s:
 //   COMMUNICATION:
 //   - plugin: range
+//   - plugin: drop
+//     probability: 0.1
 //   - plugin: schedule
 //     events:
 //     - {from: 10, until: 20, cut: [['a_*'], ['b_*']]}
 //     - {from: 30, loss: 0.5}
+//     - {from: 40, set: {drop: {probability: 0.5}}}
+//     - {from: 60, set: {drop: {probability: 0.1}}}
 //
-// Times are compared with the step's time for cuts and the message's sending time for losses.
+// Times are compared with the step's time for cuts and the message's sending time for losses
+// and parameter changes.
 // Reproducibility: one draw per pair from ascari::LinkRandom whenever a loss event holds.
 #include <ascari/filter_module.hpp>
 
@@ -48,19 +58,27 @@ public:
     return {"schedule",
             "1.0",
             "Time-varying conditions: partitions (cut between groups of agents) and extra loss over given time "
-            "windows, from a list of events.",
+            "windows, and changes of other stages' parameters, from a list of events.",
             {{"events", "[]",
-              "list of {from: S, until: S, cut: [[names...], [names...]]} or {from: S, until: S, loss: P}; a name "
-              "ending in * matches every name with that beginning"}}};
+              "list of {from: S, until: S, cut: [[names...], [names...]]}, {from: S, until: S, loss: P} or "
+              "{from: S, set: {STAGE: {PARAMETER: VALUE}}}; a name ending in * matches every name with that beginning"}}};
   }
 
   void init(const ascari::ChannelSetup& setup) override {
     random_ = ascari::LinkRandom(setup.seed);
     const ascari::Value* events = setup.parameters.find("events");
     if (!events) return;
-    for (const ascari::Value& item : events->as_list()) events_.push_back(event(item));
+    for (const ascari::Value& item : events->as_list()) {
+      if (const ascari::Value* set = item.is_map() ? item.find("set") : nullptr) {
+        read_changes(item, *set);
+      } else {
+        events_.push_back(event(item));
+      }
+    }
     partitions_.resize(events_.size());
   }
+
+  std::vector<ascari::ParameterChange> parameter_changes() const override { return changes_; }
 
   void updateFilter(const ascari::AgentStates& states, ascari::FilterTable& table) override {
     for (std::size_t k = 0; k < events_.size(); ++k) {
@@ -88,6 +106,28 @@ public:
   }
 
 private:
+  // {from: S, set: {STAGE: {NAME: VALUE}, ...}}: one change per stage named.
+  void read_changes(const ascari::Value& item, const ascari::Value& set) {
+    double from = 0;
+    for (const ascari::Value::Entry& entry : item.as_map()) {
+      if (entry.key == "from") {
+        if (!entry.value.is_number() || !(entry.value.as_number() >= 0)) entry.value.fail("from: expected a time in seconds >= 0");
+        from = entry.value.as_number();
+      } else if (entry.key == "until") {
+        entry.value.fail("until: a set holds until a later event sets the parameters again; give one such as {from: 60, set: ...}");
+      } else if (entry.key != "set") {
+        entry.value.fail("events: unknown key '" + entry.key + "' beside set (known: from, set)");
+      }
+    }
+    if (!set.is_map() || set.as_map().empty())
+      set.fail("set: expected the stages to change and their parameters, e.g. {drop: {probability: 0.5}}");
+    for (const ascari::Value::Entry& stage : set.as_map()) {
+      if (!stage.value.is_map() || stage.value.as_map().empty())
+        stage.value.fail("set: " + stage.key + ": expected that stage's parameters and their new values, e.g. {probability: 0.5}");
+      changes_.push_back({from, stage.key, ascari::Parameters(stage.value, "channel '" + stage.key + "'")});
+    }
+  }
+
   static Event event(const ascari::Value& item) {
     if (!item.is_map()) item.fail("events: expected a map such as {from: 10, until: 20, cut: [[a], [b]]} or {from: 30, loss: 0.5}");
     Event e;
@@ -103,10 +143,10 @@ private:
         if (!v.is_list() || v.as_list().size() < 2) v.fail("cut: expected a list of at least two groups of agent names, e.g. [[a, b], [c]]");
         for (const ascari::Value& group : v.as_list()) e.groups.push_back(group.as<std::vector<std::string>>());
       } else {
-        v.fail("events: unknown key '" + entry.key + "' (known: from, until, cut, loss)");
+        v.fail("events: unknown key '" + entry.key + "' (known: from, until, cut, loss, set)");
       }
     }
-    if (e.groups.empty() == !item.find("loss")) item.fail("events: each event needs exactly one of cut and loss");
+    if (e.groups.empty() == !item.find("loss")) item.fail("events: each event needs exactly one of cut, loss and set");
     if (!(e.until > e.from)) item.fail("events: until must come after from");
     return e;
   }
@@ -134,6 +174,7 @@ private:
 
   std::vector<Event> events_;
   std::vector<Partition> partitions_;  // per event
+  std::vector<ascari::ParameterChange> changes_;
   ascari::LinkRandom random_;
 };
 

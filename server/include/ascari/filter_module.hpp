@@ -11,6 +11,7 @@
 // sees only states. Export a stage with ASCARI_PLUGIN(Class) and a static describe().
 #pragma once
 
+#include <ascari/link_random.hpp>
 #include <ascari/plugin.hpp>
 #include <ascari/value.hpp>
 
@@ -19,14 +20,12 @@
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
-#include <unordered_map>
 #include <vector>
 
 namespace ascari {
-
-using AgentId = std::uint32_t;
 
 // One agent as a channel sees it.
 struct AgentView {
@@ -175,28 +174,15 @@ private:
   double rssi_ = std::numeric_limits<double>::quiet_NaN();
 };
 
-// Reproducible draws per link: the n-th draw on link (sender, receiver) depends only on the
-// stage's seed, the link and n, never on other links' traffic, the thread count or the
-// process layout. Eight bytes of state per link that was ever used.
-class LinkRandom {
-public:
-  explicit LinkRandom(std::uint64_t seed = 0) : seed_(seed) {}
-  // Uniform in [0, 1).
-  double uniform(AgentId sender, AgentId receiver) {
-    const std::uint64_t link = (static_cast<std::uint64_t>(sender) << 32) | receiver;
-    const std::uint64_t n = draws_[link]++;
-    return static_cast<double>(mix(seed_ ^ mix(link + 0x9e3779b97f4a7c15ull) ^ (n * 0xd1b54a32d192ed03ull)) >> 11) * 0x1.0p-53;
-  }
-  double uniform(AgentId sender, AgentId receiver, double a, double b) { return a + (b - a) * uniform(sender, receiver); }
-
-private:
-  static std::uint64_t mix(std::uint64_t z) {
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-  }
-  std::uint64_t seed_;
-  std::unordered_map<std::uint64_t, std::uint64_t> draws_;
+// A change of another stage's parameters, asked for by a stage (the bundled `schedule` does):
+// for the messages sent at `at` seconds or later, the stage of plugin `stage` in the same chain
+// takes `parameters` in place of the values it had. The chain checks every change when it
+// loads (the stage exists, declares those parameters, accepts the values), so that a bad one
+// is an error at its place in the config, not in the middle of a run.
+struct ParameterChange {
+  double at = 0;
+  std::string stage;
+  Parameters parameters;
 };
 
 struct ChannelSetup {
@@ -215,6 +201,12 @@ public:
   // Once, before the first step: read and check parameters (throw ParameterError via
   // Value::fail for a bad one, so the error names its place in the config).
   virtual void init(const ChannelSetup& /*setup*/) {}
+  // Once, after every stage's init(): the changes this stage asks of other stages.
+  virtual std::vector<ParameterChange> parameter_changes() const { return {}; }
+  // Between steps, when a change asked for this stage comes due: take the parameters in
+  // `changed` (only those; keep the others, and keep random streams and queues as they are).
+  // Fail like init() for a bad value. By default a stage's parameters cannot change.
+  virtual void change(const Parameters& /*changed*/) { throw std::runtime_error("its parameters cannot change during a run"); }
   // Before messages are routed in a step: restrict `table` from the agents' states.
   virtual void updateFilter(const AgentStates& /*states*/, FilterTable& /*table*/) {}
   // Once per message entering this stage.
