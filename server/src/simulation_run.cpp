@@ -218,6 +218,8 @@ void write_stats_json(const std::filesystem::path& file, const RunSummary& s) {
   j["messages_delivered"] = m.delivered;
   j["messages_dropped"] = m.dropped;
   j["messages_in_flight"] = m.in_flight;
+  j["delivery_ratio"] = m.delivered + m.dropped ? nlohmann::ordered_json(static_cast<double>(m.delivered) / static_cast<double>(m.delivered + m.dropped))
+                                                : nlohmann::ordered_json();
   j["bytes_sent"] = m.bytes_sent;
   j["bytes_delivered"] = m.bytes_delivered;
   nlohmann::ordered_json delay;

@@ -548,3 +548,28 @@ TEST(ChannelRuns, TheTraceHasEveryEventAndItsSummaryAgreesWithTheStats) {
     EXPECT_STREQ(e.what(), "bad.csv:2: expected 14 fields, got 5");
   }
 }
+
+// The figure of docs/communication.md ("What radio does to a link"): configs/radio-link.yaml
+// without shadowing at 60 m delivers what the formula says, 70 %.
+TEST(ChannelRuns, TheRadioLinkConfigDeliversWhatTheFormulaSays) {
+  std::ifstream file(std::string(ASCARI_TEST_DATA_DIR) + "/../configs/radio-link.yaml");
+  std::stringstream text;
+  text << file.rdbuf();
+  std::string yaml = text.str();
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"DISTANCE: 50", "DISTANCE: 60"}, {"shadowing: 4", "shadowing: 0"}}) {
+    ASSERT_NE(yaml.find(from), std::string::npos) << from;
+    yaml.replace(yaml.find(from), from.size(), to);
+  }
+  const WorldConfig world = parse_world(yaml, "radio-link.yaml", {});
+  PluginLoader p = plugins();
+  Engine engine(world, p, 1);
+  while (engine.database().time() < 10.0 - 1e-9) engine.step();
+  const MessageStats& s = engine.message_stats();
+  const double pairs = static_cast<double>(s.delivered + s.dropped);
+  ASSERT_GT(pairs, 1900.0);
+  const double snr = std::pow(10.0, (55.0 - 27.0 * std::log10(60.0)) / 10.0);
+  const double bits = 8.0 * (41 + 16);
+  const double expected = std::pow(1.0 - 0.5 * std::erfc(std::sqrt(snr)), bits);
+  EXPECT_NEAR(expected, 0.70, 0.005) << "the number the docs give";
+  EXPECT_NEAR(static_cast<double>(s.delivered) / pairs, expected, 4 * std::sqrt(expected * (1 - expected) / pairs));
+}
