@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -693,6 +694,193 @@ TEST(Radio, ParameterErrorsNameTheirPlace) {
   EXPECT_EQ(init_error("radio", {{"exponent", "steep"}}), "w.yaml:3:7: exponent: expected a number between 0 and 100, got 'steep'");
 }
 
+// The changed parameters apply from the next message on; the others and the links' random
+// streams stay: after the change, the stage decides as one that had the new parameters from
+// the start and the same number of messages before.
+TEST(Radio, ChangeTakesTheNewParametersAndKeepsTheStreams) {
+  const std::vector<Parameter> before = {{"shadowing", "6"}, {"sensitivity", "-80"}, {"noise_floor", "-95"}};
+  const std::vector<Parameter> after = {{"shadowing", "6"}, {"sensitivity", "-90"}, {"noise_floor", "-88"}, {"tx_power", "3"}};
+  auto changed = stage("radio", before, 5);
+  auto fresh = stage("radio", after, 5);
+  radio_losses(*changed, 30, 20, 500);
+  radio_losses(*fresh, 30, 20, 500);  // the same draws spent
+  changed->change(parameters({{"sensitivity", "-90"}, {"noise_floor", "-88"}, {"tx_power", "3"}}));
+  World w(2);
+  w.place(0, 0, 0, inf);
+  w.place(1, 30, 0, inf);
+  FilterTable table;
+  table.reset(2);
+  changed->updateFilter(w.snapshot(), table);
+  fresh->updateFilter(w.snapshot(), table);
+  const std::vector<std::uint8_t> payload(20, 0);
+  int lost = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const MessageInfo m{static_cast<std::uint64_t>(k), 0, true, "t", "T", payload, 0.0, 0};
+    Verdict a, b;
+    changed->forward(m, 1, a);
+    fresh->forward(m, 1, b);
+    ASSERT_EQ(a.dropped(), b.dropped()) << k;
+    ASSERT_EQ(a.reason(), b.reason()) << k;
+    ASSERT_EQ(a.rssi(), b.rssi()) << k;
+    lost += a.dropped();
+  }
+  EXPECT_GT(lost, 0);
+  EXPECT_LT(lost, 2000);
+}
+
+TEST(Radio, ABadChangeFailsNamingTheParameterAndChangesNothing) {
+  const auto change_error = [](const std::vector<Parameter>& list) {
+    auto radio = stage("radio", {{"shadowing", "0"}, {"sensitivity", "-80"}, {"noise_floor", "-200"}}, 2);
+    try {
+      radio->change(parameters(list));
+    } catch (const ParameterError& e) {
+      // Nothing was taken, not even the good values before the bad one: at 29 m (-79.5 dBm)
+      // nothing is lost, at 32 m everything is.
+      EXPECT_EQ(radio_losses(*radio, 29, 20, 100).lost, 0.0);
+      EXPECT_EQ(radio_losses(*radio, 32, 20, 100).lost, 1.0);
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(change_error({{"sensitivity", "-120"}, {"exponent", "steep"}}),
+            "w.yaml:4:7: exponent: expected a number between 0 and 100, got 'steep'");
+  EXPECT_EQ(change_error({{"tx_power", "5"}, {"modulation", "fsk"}}), "w.yaml:4:7: modulation must be bpsk or qpsk, got 'fsk'");
+  EXPECT_EQ(change_error({{"reference_distance", "0"}}), "w.yaml:3:7: reference_distance must be between 1e-09 and 1e+06, got 0");
+  EXPECT_EQ(change_error({{"shadowing", "-1"}}), "w.yaml:3:7: shadowing must be between 0 and 1000, got -1");
+}
+
+TEST(Radio, EveryParameterCanChange) {
+  // At 10 m with the defaults: -67 dBm. Each change moves the RSSI or the outcome as its
+  // formula says.
+  const auto rssi_at_10m = [](const std::vector<Parameter>& changed) {
+    auto radio = stage("radio", {{"shadowing", "0"}}, 3);
+    radio->change(parameters(changed));
+    return radio_losses(*radio, 10, 20, 1).rssi;
+  };
+  EXPECT_EQ(rssi_at_10m({}), -40 - 27.0);
+  EXPECT_EQ(rssi_at_10m({{"tx_power", "10"}}), 10 - 40 - 27.0);
+  EXPECT_EQ(rssi_at_10m({{"reference_loss", "30"}}), -30 - 27.0);
+  EXPECT_EQ(rssi_at_10m({{"exponent", "2"}}), -40 - 20.0);
+  EXPECT_EQ(rssi_at_10m({{"reference_distance", "10"}}), -40.0);
+  // Shadowing, noise floor, sensitivity, modulation, overhead: through the outcomes.
+  auto radio = stage("radio", {{"shadowing", "0"}, {"sensitivity", "-1000"}}, 4);
+  EXPECT_EQ(radio_losses(*radio, 20, 20, 200).lost, 0.0);  // SNR 19.9 dB: clean
+  radio->change(parameters({{"noise_floor", "-75"}}));     // SNR -0.1 dB: everything lost
+  EXPECT_EQ(radio_losses(*radio, 20, 20, 200).lost, 1.0);
+  radio->change(parameters({{"noise_floor", "-83"}, {"overhead", "0"}}));
+  const double bpsk = radio_losses(*radio, 20, 20, 4000).lost;
+  radio->change(parameters({{"modulation", "qpsk"}}));
+  const double qpsk = radio_losses(*radio, 20, 20, 4000).lost;
+  EXPECT_GT(qpsk, bpsk + 0.1) << "QPSK needs 3 dB more";
+  radio->change(parameters({{"sensitivity", "-60"}}));
+  const RadioOutcome cut = radio_losses(*radio, 20, 20, 10);
+  EXPECT_EQ(cut.lost, 1.0);
+  EXPECT_EQ(cut.reason, "below sensitivity");
+  radio->change(parameters({{"shadowing", "20"}}));  // now and then 20 dB above the mean
+  EXPECT_LT(radio_losses(*radio, 20, 20, 2000).lost, 1.0);
+}
+
+// Decision by decision, the radio follows its documented formula with its three draws per
+// message and link (LinkRandom with the stage's seed), over distances from 0 to beyond the
+// sensitivity and sizes from 0 to 5000 bytes: clean links, noisy links, lost links.
+TEST(Radio, EachDecisionIsTheFormulasWithItsDraws) {
+  const std::uint64_t seed = 11;
+  auto radio = stage("radio", {{"exponent", "3"}, {"shadowing", "5"}, {"noise_floor", "-90"}, {"sensitivity", "-97"}}, seed);
+  LinkRandom random(seed);
+  const std::size_t n = 40;
+  World w(n);
+  std::mt19937_64 dice(9);
+  std::uniform_real_distribution<double> at(0, 60);
+  for (std::size_t i = 0; i < n; ++i) w.place(i, at(dice), at(dice), inf);
+  w.place(1, w.views[0].x, w.views[0].y, inf);  // distance 0
+  FilterTable table;
+  table.reset(n);
+  radio->updateFilter(w.snapshot(), table);
+  const std::vector<std::uint8_t> payload(5000, 0);
+  std::size_t lost = 0, pairs = 0;
+  for (std::uint64_t k = 0; k < 3000; ++k) {
+    const AgentId s = static_cast<AgentId>(dice() % n);
+    const std::size_t bytes = dice() % 2 ? dice() % 60 : dice() % 5001;
+    const MessageInfo m{k, s, true, "t", "T", std::span(payload.data(), bytes), 0.0, 0};
+    for (AgentId r = 0; r < n; ++r) {
+      if (r == s || dice() % 3) continue;
+      const auto [u1, u2, u3] = random.uniforms<3>(s, r);
+      const double d = std::hypot(w.views[r].x - w.views[s].x, w.views[r].y - w.views[s].y);
+      const double power = -40 - 10.0 * 3 * std::log10(std::max(d, 1.0)) -
+                           5 * std::sqrt(-2.0 * std::log1p(-u1)) * std::cos(2.0 * 3.141592653589793 * u2);
+      const double snr = std::pow(10.0, (power + 90) / 10.0);
+      const double per = -std::expm1(8.0 * (static_cast<double>(bytes) + 16) * std::log1p(-0.5 * std::erfc(std::sqrt(snr))));
+      const char* expected = power < -97 ? "below sensitivity" : u3 < per ? "packet error" : "";
+      Verdict v;
+      radio->forward(m, r, v);
+      ASSERT_EQ(v.rssi(), power) << k << ": " << s << " -> " << r;
+      ASSERT_EQ(v.reason(), expected) << k << ": " << s << " -> " << r << ", " << bytes << " bytes";
+      lost += v.dropped();
+      ++pairs;
+    }
+  }
+  EXPECT_GT(lost, pairs / 10);
+  EXPECT_LT(lost, pairs * 9 / 10);
+}
+
+// ---------------------------------------------------------------------------------------
+// LinkRandom
+
+// The streams as they were first defined: a hash map from the link to its number of draws.
+struct ReferenceLinkRandom {
+  std::uint64_t seed;
+  std::map<std::uint64_t, std::uint64_t> draws;
+  static std::uint64_t mix(std::uint64_t z) {
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+  }
+  double uniform(AgentId sender, AgentId receiver) {
+    const std::uint64_t link = (static_cast<std::uint64_t>(sender) << 32) | receiver;
+    const std::uint64_t n = draws[link]++;
+    return static_cast<double>(mix(seed ^ mix(link + 0x9e3779b97f4a7c15ull) ^ (n * 0xd1b54a32d192ed03ull)) >> 11) * 0x1.0p-53;
+  }
+};
+
+TEST(LinkRandom, TheNthDrawOfALinkDependsOnlyOnTheSeedTheLinkAndN) {
+  LinkRandom random(42);
+  ReferenceLinkRandom reference{42, {}};
+  std::mt19937_64 dice(1);
+  // Broadcasts (ascending receivers), repeated and descending look-ups, new links anywhere in
+  // a row, and a few large ids.
+  for (int k = 0; k < 20000; ++k) {
+    const AgentId sender = static_cast<AgentId>(dice() % 50) + (k % 97 == 0 ? 100000 : 0);
+    switch (dice() % 4) {
+      case 0:
+        for (AgentId r = static_cast<AgentId>(dice() % 5); r < 60; r += 1 + static_cast<AgentId>(dice() % 7))
+          ASSERT_EQ(random.uniform(sender, r), reference.uniform(sender, r));
+        break;
+      case 1:
+        for (AgentId r = 60; r-- > 0;) {
+          if (dice() % 5 != 0) continue;
+          ASSERT_EQ(random.uniform(sender, r), reference.uniform(sender, r));
+        }
+        break;
+      case 2: {
+        const AgentId r = static_cast<AgentId>(dice() % 200);
+        const auto three = random.uniforms<3>(sender, r);
+        for (double u : three) ASSERT_EQ(u, reference.uniform(sender, r));
+        break;
+      }
+      default: {
+        const AgentId r = static_cast<AgentId>(dice() % 200);
+        ASSERT_EQ(random.uniform(sender, r, -2, 3), -2 + 5 * reference.uniform(sender, r));
+      }
+    }
+  }
+  // A copy goes on from where the original was, on its own.
+  LinkRandom copy = random;
+  const double next = random.uniform(3, 4);
+  EXPECT_EQ(copy.uniform(3, 4), next);
+  EXPECT_EQ(next, reference.uniform(3, 4));
+  EXPECT_NE(LinkRandom(43).uniform(3, 4), LinkRandom(42).uniform(3, 4));
+}
+
 // ---------------------------------------------------------------------------------------
 // line_of_sight
 
@@ -788,6 +976,86 @@ TEST(LineOfSight, WithAWallLossWallsAttenuateInsteadOfBlocking) {
   table.reset(5);
   written_out->updateFilter(states, table);
   EXPECT_FALSE(table.allows(0, 1));
+}
+
+// wall_loss changes during a run, to or from none: blocking and attenuating switch at once.
+TEST(LineOfSight, WallLossCanChangeAndABadValueFailsNamingIt) {
+  World w(2);
+  w.place(0, 0, 0, inf);
+  w.place(1, 9, 0, inf);  // behind the walls x = 3 and x = 6
+  const std::vector<Wall> walls = {{3, -1, 3, 1}, {6, -1, 6, 1}};
+  AgentStates states = w.snapshot();
+  states.walls = walls;
+  auto los = stage("line_of_sight", {}, 1, 2);
+  const std::vector<std::uint8_t> bytes(8, 0);
+  const MessageInfo m{0, 0, true, "t", "T", bytes, 0.0, 0};
+  // Whether 0 reaches 1 in the table, and the attenuation forward() then adds.
+  const auto outcome = [&] {
+    FilterTable table;
+    table.reset(2);
+    los->updateFilter(states, table);
+    Verdict v;
+    los->forward(m, 1, v);
+    return std::pair{table.allows(0, 1), v.attenuation()};
+  };
+  EXPECT_EQ(outcome(), std::pair(false, 0.0));
+  los->change(parameters({{"wall_loss", "7.5"}}));
+  EXPECT_EQ(outcome(), std::pair(true, 15.0));
+  los->change(parameters({}));  // nothing given: nothing changes
+  EXPECT_EQ(outcome(), std::pair(true, 15.0));
+  try {
+    los->change(parameters({{"wall_loss", "-3"}}));
+    ADD_FAILURE() << "a negative wall_loss was taken";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(std::string(e.what()), "w.yaml:3:7: wall_loss must be between 0 and 1e+06, got -3");
+  }
+  EXPECT_EQ(outcome(), std::pair(true, 15.0)) << "a bad change keeps the value";
+  los->change(parameters({{"wall_loss", "none"}}));
+  EXPECT_EQ(outcome(), std::pair(false, 0.0));
+}
+
+// After range, a sender gathers the walls around its receivers once for all of them; the
+// pairs it blocks are those the brute force blocks, also with receivers spread over many
+// cells (each pair then looks up its own) and agents outside the walls' grid.
+TEST(LineOfSight, AfterRangeMatchesBruteForceNearAndFar) {
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    std::mt19937_64 random(seed);
+    std::uniform_real_distribution<double> at(0, 200), angle(0, 6.283185307179586);
+    const std::size_t n = 300;
+    World w(n);
+    for (std::size_t i = 0; i < n; ++i) w.place(i, at(random) - 20, at(random) - 20, inf);
+    w.views[9].x = w.views[9].y = nan;
+    std::vector<Wall> walls;
+    for (int k = 0; k < 60; ++k) {
+      const double x = at(random), y = at(random), a = angle(random);
+      walls.push_back({x, y, x + 12 * std::cos(a), y + 12 * std::sin(a)});
+    }
+    AgentStates states = w.snapshot();
+    states.walls = walls;
+    auto los = stage("line_of_sight", {}, 1, n);
+    FilterTable table;
+    table.reset(n);
+    for (AgentId s = 0; s < n; ++s) {
+      const double radius = s % 3 == 0 ? 15 : s % 3 == 1 ? 60 : 400;  // a few cells, many, everyone
+      std::vector<AgentId> near;
+      for (AgentId r = 0; r < n; ++r)
+        if (!placed(w.views[s]) || !placed(w.views[r]) || std::hypot(w.views[r].x - w.views[s].x, w.views[r].y - w.views[s].y) <= radius)
+          near.push_back(r);
+      table.restrict_to(s, near);
+    }
+    const FilterTable in_range = table;
+    los->updateFilter(states, table);
+    std::size_t blocked = 0;
+    for (AgentId s = 0; s < n; ++s)
+      for (AgentId r = 0; r < n; ++r) {
+        bool expected = in_range.allows(s, r);
+        if (expected && s != r && s != 9 && r != 9)
+          for (const Wall& wall : walls) expected = expected && !crosses(w.views[s].x, w.views[s].y, w.views[r].x, w.views[r].y, wall);
+        ASSERT_EQ(table.allows(s, r), expected) << "seed " << seed << ": " << s << " -> " << r;
+        blocked += in_range.allows(s, r) && !expected;
+      }
+    EXPECT_GT(blocked, 1000u);
+  }
 }
 
 TEST(LineOfSight, AfterRangeItOnlyTakesAway) {

@@ -18,9 +18,12 @@
 //   - plugin: line_of_sight      # or, walls that weaken: {plugin: line_of_sight, wall_loss: 10}
 //   - plugin: radio              # with wall_loss: after line_of_sight
 //
+// wall_loss can change during a run (a `schedule` stage's `set`), also to or from none.
+//
 // Cost: the walls are put once into a uniform grid (cells about the mean wall length, at
 // most ~4 cells per wall); a pair tests only the walls of the cells its segment's bounding
-// box covers, each wall once.
+// box covers, each wall once. A sender restricted to receivers within a few cells (after
+// range) gathers the walls of those cells once for all its receivers.
 #include <ascari/filter_module.hpp>
 
 #include <algorithm>
@@ -52,8 +55,29 @@ bool segments_meet(double p1x, double p1y, double p2x, double p2y, const Wall& q
          (d3 == 0 && on_segment(p1x, p1y, p2x, p2y, q.x1, q.y1)) || (d4 == 0 && on_segment(p1x, p1y, p2x, p2y, q.x2, q.y2));
 }
 
+// A uniform grid of cells over the walls. A segment's cells are those its bounding box
+// overlaps, clamped to the grid (outside it there is no wall); a wall is listed in its own.
 class WallGrid {
 public:
+  // Where a point falls: its cell, clamped, and whether it lies below the grid's origin.
+  struct Spot {
+    std::uint32_t cx, cy;
+    bool below_x, below_y;
+  };
+  // Cells [x0, x1] x [y0, y1]; none when x0 > x1.
+  struct Cells {
+    std::uint32_t x0 = 1, x1 = 0, y0 = 1, y1 = 0;
+    bool overlap(const Cells& o) const { return x0 <= o.x1 && o.x0 <= x1 && y0 <= o.y1 && o.y0 <= y1; }
+    std::size_t count() const { return x0 > x1 ? 0 : std::size_t{x1 - x0 + 1} * (y1 - y0 + 1); }
+    void cover(const Spot& p) {
+      if (x0 > x1) {
+        *this = {p.cx, p.cx, p.cy, p.cy};
+        return;
+      }
+      x0 = std::min(x0, p.cx), x1 = std::max(x1, p.cx), y0 = std::min(y0, p.cy), y1 = std::max(y1, p.cy);
+    }
+  };
+
   void build(std::span<const Wall> walls) {
     walls_.assign(walls.begin(), walls.end());
     if (walls_.empty()) return;
@@ -67,24 +91,40 @@ public:
       length += std::hypot(w.x2 - w.x1, w.y2 - w.y1);
     }
     cell_ = std::max({length / static_cast<double>(walls_.size()), (x1 - x0_) / 1024, (y1 - y0_) / 1024, 1e-9});
-    nx_ = static_cast<std::size_t>((x1 - x0_) / cell_) + 1;
-    ny_ = static_cast<std::size_t>((y1 - y0_) / cell_) + 1;
-    cells_.assign(nx_ * ny_, {});
+    nx_ = static_cast<std::uint32_t>((x1 - x0_) / cell_) + 1;
+    ny_ = static_cast<std::uint32_t>((y1 - y0_) / cell_) + 1;
+    cells_.assign(std::size_t{nx_} * ny_, {});
+    wall_cells_.clear();
     for (std::uint32_t k = 0; k < walls_.size(); ++k) {
       const Wall& w = walls_[k];
-      for_cells(w.x1, w.y1, w.x2, w.y2, [&](std::size_t c) { cells_[c].push_back(k); });
+      wall_cells_.push_back(between(spot(w.x1, w.y1), spot(w.x2, w.y2)));
+      for_cells(wall_cells_.back(), [&](std::size_t c) { cells_[c].push_back(k); });
     }
     seen_.assign(walls_.size(), 0);
   }
 
-  bool blocked(double ax, double ay, double bx, double by) { return meets(ax, ay, bx, by, 1) > 0; }
+  // Cells are indexed by dividing by the cell size, for walls and segments alike: the map is
+  // monotonic, so the cells of a segment's bounding box are those between its ends' cells.
+  // floor(c) clamped to [0, n - 1], with truncation (the same for c > 0) instead of floor.
+  Spot spot(double x, double y) const {
+    const auto index = [&](double v, double origin, std::uint32_t n) {
+      const double c = (v - origin) / cell_;
+      return c >= n - 1 ? n - 1 : c > 0 ? static_cast<std::uint32_t>(c) : 0;
+    };
+    return {index(x, x0_, nx_), index(y, y0_, ny_), x < x0_, y < y0_};
+  }
+  static Cells between(const Spot& a, const Spot& b) {
+    if ((a.below_x && b.below_x) || (a.below_y && b.below_y)) return {};
+    return {std::min(a.cx, b.cx), std::max(a.cx, b.cx), std::min(a.cy, b.cy), std::max(a.cy, b.cy)};
+  }
 
-  // How many walls segment a-b meets, counting at most `enough`.
-  std::size_t meets(double ax, double ay, double bx, double by, std::size_t enough = std::numeric_limits<std::size_t>::max()) {
-    if (walls_.empty()) return 0;
+  // How many walls segment a-b meets, counting at most `enough`; b's spot is `to`. Tests the
+  // walls of the segment's cells, each once.
+  std::size_t meets(double ax, double ay, double bx, double by, const Spot& from, const Spot& to,
+                    std::size_t enough = std::numeric_limits<std::size_t>::max()) {
     ++stamp_;
     std::size_t hits = 0;
-    for_cells(ax, ay, bx, by, [&](std::size_t c) {
+    for_cells(between(from, to), [&](std::size_t c) {
       for (std::uint32_t k : cells_[c]) {
         if (hits >= enough || seen_[k] == stamp_) continue;
         seen_[k] = stamp_;
@@ -94,27 +134,46 @@ public:
     return hits;
   }
 
+  // Gathers the walls of `area` once, for many segments within it (a sender's to its
+  // receivers) to test with meets_gathered().
+  void gather(const Cells& area) {
+    ++stamp_;
+    gathered_.clear();
+    for_cells(area, [&](std::size_t c) {
+      for (std::uint32_t k : cells_[c])
+        if (seen_[k] != stamp_) {
+          seen_[k] = stamp_;
+          gathered_.push_back(k);
+        }
+    });
+  }
+  // Whether segment a-b, within the gathered area, meets a wall. The gathered walls it tests
+  // are those whose cells overlap the segment's: the walls meets() would test, so the answer is
+  // the same.
+  bool meets_gathered(double ax, double ay, double bx, double by, const Spot& from, const Spot& to) const {
+    const Cells cells = between(from, to);
+    if (cells.count() == 0) return false;
+    for (std::uint32_t k : gathered_)
+      if (cells.overlap(wall_cells_[k]) && segments_meet(ax, ay, bx, by, walls_[k])) return true;
+    return false;
+  }
+
 private:
-  // Every cell the bounding box of a-b overlaps (clamped to the grid: outside it, no wall).
   template <class Visit>
-  void for_cells(double ax, double ay, double bx, double by, Visit&& visit) const {
-    const auto index = [&](double v, double origin, std::size_t n) {
-      const double c = std::floor((v - origin) / cell_);
-      return static_cast<std::size_t>(std::clamp(c, 0.0, static_cast<double>(n - 1)));
-    };
-    if (std::max(ax, bx) < x0_ || std::max(ay, by) < y0_) return;
-    const std::size_t cx0 = index(std::min(ax, bx), x0_, nx_), cx1 = index(std::max(ax, bx), x0_, nx_);
-    const std::size_t cy0 = index(std::min(ay, by), y0_, ny_), cy1 = index(std::max(ay, by), y0_, ny_);
-    for (std::size_t cy = cy0; cy <= cy1; ++cy)
-      for (std::size_t cx = cx0; cx <= cx1; ++cx) visit(cy * nx_ + cx);
+  void for_cells(const Cells& cells, Visit&& visit) const {
+    if (cells.x0 > cells.x1) return;
+    for (std::size_t cy = cells.y0; cy <= cells.y1; ++cy)
+      for (std::size_t cx = cells.x0; cx <= cells.x1; ++cx) visit(cy * nx_ + cx);
   }
 
   std::vector<Wall> walls_;
+  std::vector<Cells> wall_cells_;  // per wall: the cells it is listed in
   std::vector<std::vector<std::uint32_t>> cells_;
-  std::vector<std::uint64_t> seen_;  // per wall: the look-up that tested it last
+  std::vector<std::uint64_t> seen_;  // per wall: the last look-up or gathering that saw it
   std::uint64_t stamp_ = 0;
+  std::vector<std::uint32_t> gathered_;  // the walls of the last gathered area
   double x0_ = 0, y0_ = 0, cell_ = 1;
-  std::size_t nx_ = 0, ny_ = 0;
+  std::uint32_t nx_ = 0, ny_ = 0;
 };
 
 class LineOfSight : public ascari::FilterModule {
@@ -127,10 +186,13 @@ public:
             {{"wall_loss", "none", "dB per wall crossed instead of blocking (none: a wall blocks); put radio after line_of_sight"}}};
   }
 
-  void init(const ascari::ChannelSetup& setup) override {
-    const ascari::Value* v = setup.parameters.find("wall_loss");
-    const bool none = v && v->is_scalar() && !v->is_number() && v->as_string() == "none";  // the default, written out
-    if (v && !none) wall_loss_ = setup.parameters.number_in("wall_loss", 0.0, 0.0, 1e6);
+  void init(const ascari::ChannelSetup& setup) override { change(setup.parameters); }
+  // wall_loss: a number, or none (the default, also written out) for walls that block.
+  void change(const ascari::Parameters& changed) override {
+    const ascari::Value* v = changed.find("wall_loss");
+    if (!v) return;
+    const bool none = v->is_scalar() && !v->is_number() && v->as_string() == "none";
+    wall_loss_ = none ? std::nullopt : std::optional<double>(changed.number_in("wall_loss", 0.0, 0.0, 1e6));
   }
 
   void updateFilter(const ascari::AgentStates& states, ascari::FilterTable& table) override {
@@ -142,35 +204,69 @@ public:
     }
     if (wall_loss_) return;  // walls weaken messages in forward(), they block none
     const std::span<const ascari::AgentView> agents = states.agents;
-    const auto placed = [&](AgentId a) { return std::isfinite(agents[a].x) && std::isfinite(agents[a].y); };
     for (AgentId s : states.senders) {
       if (!placed(s)) continue;
       const double sx = agents[s].x, sy = agents[s].y;
-      const auto visible = [&](AgentId r) { return r == s || !placed(r) || !grid_.blocked(sx, sy, agents[r].x, agents[r].y); };
+      const WallGrid::Spot from = grid_.spot(sx, sy);
       if (table.hears_everyone(s)) {
         visible_.clear();
         for (AgentId r = 0; r < agents.size(); ++r)
-          if (visible(r)) visible_.push_back(r);
+          if (r == s || !placed(r) || !grid_.meets(sx, sy, agents[r].x, agents[r].y, from, grid_.spot(agents[r].x, agents[r].y), 1))
+            visible_.push_back(r);
         if (visible_.size() < agents.size()) table.restrict_to(s, visible_);
-      } else {
-        table.keep_if(s, visible);
+        continue;
       }
+      // A restricted sender's receivers are usually near it (after range): the walls of the
+      // few cells around them are gathered once for all of them.
+      const std::span<const AgentId> receivers = table.receivers(s);
+      WallGrid::Cells area;
+      area.cover(from);
+      placed_receivers_.clear();
+      for (AgentId r : receivers)
+        if (r != s && placed(r)) {
+          placed_receivers_.push_back({r, grid_.spot(agents[r].x, agents[r].y)});
+          area.cover(placed_receivers_.back().spot);
+        }
+      const bool gather = area.count() <= gathered_cells;
+      if (gather) grid_.gather(area);
+      visible_.clear();
+      auto next = placed_receivers_.begin();
+      for (AgentId r : receivers) {
+        if (next != placed_receivers_.end() && next->id == r) {
+          const double rx = agents[r].x, ry = agents[r].y;
+          const WallGrid::Spot& to = (next++)->spot;
+          if (gather ? grid_.meets_gathered(sx, sy, rx, ry, from, to) : grid_.meets(sx, sy, rx, ry, from, to, 1) > 0) continue;
+        }
+        visible_.push_back(r);
+      }
+      if (visible_.size() < receivers.size()) table.restrict_to(s, visible_);
     }
   }
 
   void forward(const ascari::MessageInfo& message, AgentId receiver, ascari::Verdict& verdict) override {
     if (!wall_loss_ || !built_ || message.sender >= agents_.size() || receiver >= agents_.size()) return;
+    if (!placed(message.sender) || !placed(receiver)) return;
     const ascari::AgentView &s = agents_[message.sender], &r = agents_[receiver];
-    if (!(std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(r.x) && std::isfinite(r.y))) return;
-    if (const std::size_t walls = grid_.meets(s.x, s.y, r.x, r.y)) verdict.attenuate(*wall_loss_ * static_cast<double>(walls));
+    if (const std::size_t walls = grid_.meets(s.x, s.y, r.x, r.y, grid_.spot(s.x, s.y), grid_.spot(r.x, r.y)))
+      verdict.attenuate(*wall_loss_ * static_cast<double>(walls));
   }
 
 private:
+  // Beyond this many cells around a sender and its receivers, each pair looks up its own.
+  static constexpr std::size_t gathered_cells = 16;
+
+  bool placed(AgentId a) const { return std::isfinite(agents_[a].x) && std::isfinite(agents_[a].y); }
+
   WallGrid grid_;
   bool built_ = false;
   std::optional<double> wall_loss_;  // dB per wall; none: walls block
   std::span<const ascari::AgentView> agents_;
   std::vector<AgentId> visible_;
+  struct PlacedReceiver {
+    AgentId id;
+    WallGrid::Spot spot;
+  };
+  std::vector<PlacedReceiver> placed_receivers_;  // of the sender at hand, in its row's order
 };
 
 }  // namespace

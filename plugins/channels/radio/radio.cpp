@@ -28,11 +28,16 @@
 // Example: COMMUNICATION: [{plugin: radio, exponent: 3, shadowing: 6}]
 //          COMMUNICATION: [{plugin: line_of_sight, wall_loss: 10}, {plugin: radio}]   # walls weaken
 //
+// Every parameter can change during a run (a `schedule` stage's `set`); links keep their
+// random streams.
+//
 // Reproducibility: three uniform draws per message and link (two for the shadowing, by
 // Box-Muller, one for the error) from ascari::LinkRandom with this stage's seed, whatever the
 // outcome.
 #include <ascari/filter_module.hpp>
 
+#include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -77,18 +82,23 @@ public:
   }
 
   void init(const ascari::ChannelSetup& setup) override {
-    const ascari::Parameters& p = setup.parameters;
+    change(setup.parameters);
+    random_ = ascari::LinkRandom(setup.seed);
+  }
+  // Takes the parameters given over the current ones (the defaults, from init()), all or
+  // none: a bad value fails and leaves the stage as it was. Links keep their random streams.
+  void change(const ascari::Parameters& changed) override {
     constexpr double any = 1e6;  // dB and dBm values beyond any radio
-    RadioParameters& r = parameters_;
-    r.tx_power = p.number_in("tx_power", r.tx_power, -any, any);
-    r.reference_loss = p.number_in("reference_loss", r.reference_loss, -any, any);
-    r.reference_distance = p.number_in("reference_distance", r.reference_distance, 1e-9, any);
-    r.exponent = p.number_in("exponent", r.exponent, 0, 100);
-    r.shadowing = p.number_in("shadowing", r.shadowing, 0, 1000);
-    r.noise_floor = p.number_in("noise_floor", r.noise_floor, -any, any);
-    r.sensitivity = p.number_in("sensitivity", r.sensitivity, -any, any);
-    r.overhead = p.number_in("overhead", r.overhead, 0, 1e9);
-    if (const ascari::Value* v = p.find("modulation")) {
+    RadioParameters r = parameters_;
+    r.tx_power = changed.number_in("tx_power", r.tx_power, -any, any);
+    r.reference_loss = changed.number_in("reference_loss", r.reference_loss, -any, any);
+    r.reference_distance = changed.number_in("reference_distance", r.reference_distance, 1e-9, any);
+    r.exponent = changed.number_in("exponent", r.exponent, 0, 100);
+    r.shadowing = changed.number_in("shadowing", r.shadowing, 0, 1000);
+    r.noise_floor = changed.number_in("noise_floor", r.noise_floor, -any, any);
+    r.sensitivity = changed.number_in("sensitivity", r.sensitivity, -any, any);
+    r.overhead = changed.number_in("overhead", r.overhead, 0, 1e9);
+    if (const ascari::Value* v = changed.find("modulation")) {
       const std::string m = v->is_scalar() ? v->as_string() : std::string();
       if (m == "bpsk") {
         r.modulation = Modulation::bpsk;
@@ -98,7 +108,8 @@ public:
         v->fail("modulation must be bpsk or qpsk, got " + (v->is_scalar() ? "'" + m + "'" : std::string("a list or map")));
       }
     }
-    random_ = ascari::LinkRandom(setup.seed);
+    parameters_ = r;
+    find_clean_snrs();
   }
 
   // Only the positions: which links pass depends on each message's draw and size.
@@ -106,8 +117,7 @@ public:
 
   void forward(const ascari::MessageInfo& message, ascari::AgentId receiver, ascari::Verdict& verdict) override {
     // Always three draws, so that a link's stream position is simply its number of messages.
-    const double u1 = random_.uniform(message.sender, receiver), u2 = random_.uniform(message.sender, receiver),
-                 u3 = random_.uniform(message.sender, receiver);
+    const auto [u1, u2, u3] = random_.uniforms<3>(message.sender, receiver);
     if (message.sender >= agents_.size() || receiver >= agents_.size()) return;
     const ascari::AgentView &s = agents_[message.sender], &r = agents_[receiver];
     const double d = std::hypot(r.x - s.x, r.y - s.y);
@@ -119,7 +129,12 @@ public:
       verdict.drop("below sensitivity");
       return;
     }
-    if (u3 < packet_error_rate(power - parameters_.noise_floor, message.bytes.size())) verdict.drop("packet error");
+    const double snr_db = power - parameters_.noise_floor;
+    const std::size_t bytes = message.bytes.size();
+    // Above the clean SNR the packet error rate is below 2^-53 and u3, a multiple of 2^-53,
+    // is below it only when it is 0: then the rate need not be computed.
+    if (snr_db >= clean_snr_db_[static_cast<std::size_t>(std::bit_width(bytes))] && u3 != 0) return;
+    if (u3 < packet_error_rate(snr_db, bytes)) verdict.drop("packet error");
   }
 
 private:
@@ -133,8 +148,23 @@ private:
     const double bits = 8.0 * (static_cast<double>(bytes) + parameters_.overhead);
     return -std::expm1(bits * std::log1p(-ber));  // 1 - (1 - ber)^bits, accurate for tiny ber
   }
+  // clean_snr_db_[k]: an SNR (dB) above which every message of fewer than 2^k bytes has a
+  // packet error rate, as packet_error_rate() computes it, below 2^-53. With b bits (at
+  // least 1) and x^2 = snr (bpsk) or snr / 2 (qpsk): PER <= b BER = b erfc(x) / 2 <=
+  // b exp(-x^2) / 2, which is 2^-55 at x^2 = ln(b) + 54 ln 2; 0.01 dB more (x^2 0.23% larger,
+  // the bound 0.9 times smaller) and the factor 4 to 2^-53 leave room for the few ulps of
+  // error of pow, erfc, log1p and expm1.
+  void find_clean_snrs() {
+    for (std::size_t k = 0; k < clean_snr_db_.size(); ++k) {
+      const double largest = std::ldexp(1.0, static_cast<int>(k)) - 1;  // bytes below 2^k
+      const double bits = 8.0 * (largest + parameters_.overhead);
+      const double x2 = std::log(std::max(bits, 1.0)) + 54 * std::numbers::ln2;
+      clean_snr_db_[k] = 10.0 * std::log10(parameters_.modulation == Modulation::bpsk ? x2 : 2 * x2) + 0.01;
+    }
+  }
 
   RadioParameters parameters_;
+  std::array<double, 65> clean_snr_db_{};  // by std::bit_width(bytes)
   ascari::LinkRandom random_;
   std::span<const ascari::AgentView> agents_;
 };

@@ -1,8 +1,12 @@
 // Reproducible random draws for channel stages, one stream per link.
 #pragma once
 
+#include <algorithm>
+#include <array>
+#include <cstddef>
 #include <cstdint>
-#include <unordered_map>
+#include <limits>
+#include <vector>
 
 namespace ascari {
 
@@ -10,26 +14,69 @@ using AgentId = std::uint32_t;
 
 // Reproducible draws per link: the n-th draw on link (sender, receiver) depends only on the
 // stage's seed, the link and n, never on other links' traffic, the thread count or the
-// process layout. Eight bytes of state per link that was ever used.
+// process layout. Sixteen bytes of state per link that was ever used, kept per sender in a
+// row sorted by receiver: a broadcast's receivers come in ascending order, so its look-ups
+// walk one short row instead of visiting a node per link scattered over a hash map. Rows are
+// indexed by sender id (agent ids are the world's indices, dense from 0). Not thread-safe.
 class LinkRandom {
 public:
   explicit LinkRandom(std::uint64_t seed = 0) : seed_(seed) {}
   // Uniform in [0, 1).
-  double uniform(AgentId sender, AgentId receiver) {
-    const std::uint64_t link = (static_cast<std::uint64_t>(sender) << 32) | receiver;
-    const std::uint64_t n = draws_[link]++;
-    return static_cast<double>(mix(seed_ ^ mix(link + 0x9e3779b97f4a7c15ull) ^ (n * 0xd1b54a32d192ed03ull)) >> 11) * 0x1.0p-53;
-  }
+  double uniform(AgentId sender, AgentId receiver) { return uniforms<1>(sender, receiver)[0]; }
   double uniform(AgentId sender, AgentId receiver, double a, double b) { return a + (b - a) * uniform(sender, receiver); }
+  // The next N draws of the link at once (the same numbers as N calls of uniform()), with one
+  // look-up of the link.
+  template <std::size_t N>
+  std::array<double, N> uniforms(AgentId sender, AgentId receiver) {
+    Link& l = find(sender, receiver);
+    const std::uint64_t n = l.draws;
+    l.draws += N;
+    const std::uint64_t link = mix(((static_cast<std::uint64_t>(sender) << 32) | receiver) + 0x9e3779b97f4a7c15ull);
+    std::array<double, N> out;
+    for (std::size_t k = 0; k < N; ++k)
+      out[k] = static_cast<double>(mix(seed_ ^ link ^ ((n + k) * 0xd1b54a32d192ed03ull)) >> 11) * 0x1.0p-53;
+    return out;
+  }
 
 private:
+  struct Link {
+    AgentId receiver;
+    std::uint64_t draws;  // how many the link has had
+  };
+
+  // The link's entry. Looked for first where the last link found was: the same link drawn
+  // again, or a broadcast's next receiver, usually the next entry of the row.
+  Link& find(AgentId sender, AgentId receiver) {
+    if (sender == last_sender_) {
+      std::vector<Link>& row = rows_[sender];
+      if (row[last_].receiver == receiver) return row[last_];
+      if (last_ + 1 < row.size() && row[last_ + 1].receiver == receiver) return row[++last_];
+    }
+    return search(sender, receiver);
+  }
+  // The link's entry anywhere in its row, made on its first draw.
+  Link& search(AgentId sender, AgentId receiver) {
+    if (sender >= rows_.size()) rows_.resize(static_cast<std::size_t>(sender) + 1);
+    std::vector<Link>& row = rows_[sender];
+    const std::size_t from = sender == last_sender_ && row[last_].receiver < receiver ? last_ : 0;
+    auto at = std::lower_bound(row.begin() + static_cast<std::ptrdiff_t>(from), row.end(), receiver,
+                               [](const Link& l, AgentId r) { return l.receiver < r; });
+    if (at == row.end() || at->receiver != receiver) at = row.insert(at, Link{receiver, 0});
+    last_sender_ = sender;
+    last_ = static_cast<std::size_t>(at - row.begin());
+    return *at;
+  }
+
   static std::uint64_t mix(std::uint64_t z) {
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
     return z ^ (z >> 31);
   }
+
   std::uint64_t seed_;
-  std::unordered_map<std::uint64_t, std::uint64_t> draws_;
+  std::vector<std::vector<Link>> rows_;  // per sender, sorted by receiver
+  AgentId last_sender_ = std::numeric_limits<AgentId>::max();  // no link found yet
+  std::size_t last_ = 0;                                      // where in rows_[last_sender_]
 };
 
 }  // namespace ascari
