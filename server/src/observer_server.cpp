@@ -47,7 +47,7 @@ public:
   }
 
   bool observing() const { return mode_ == Mode::welcomed; }
-  bool took_everything() const { return !writing_ && must_.empty() && !drawings_ && !snapshot_; }
+  bool took_everything() const { return !writing_ && must_.empty() && !drawings_ && !snapshot_ && !end_; }
   std::string delivery() const {
     if (snapshots_dropped_ == 0) return fmt::format("sent all {} snapshots", snapshots_offered_);
     return fmt::format("sent {} of {} snapshots, each of the others replaced by a newer one before it could take it",
@@ -55,7 +55,7 @@ public:
   }
   std::string who() const { return fmt::format("observer {} ({})", client_, peer_); }
 
-  // Queues a frame: `must` frames (world, end) in order, the others in their slot, replacing
+  // Queues a frame: `must` frames (the world) in order, the others in their slot, replacing
   // one not yet written.
   enum class Slot { must, drawings, snapshot };
   void offer(const Frame& frame, Slot slot) {
@@ -71,8 +71,13 @@ public:
     }
     write_next();
   }
-  // After the end frame: close once everything queued is written.
-  void end() {
+  // The end frame goes out after everything queued before it, the last snapshot above all
+  // (the protocol promises the last state, then end); then the connection closes. Queued as
+  // a `must` frame it would overtake a snapshot waiting in its slot behind a write in flight,
+  // and an observer that stops reading at the end would never see the run's last events.
+  void end(const Frame& frame) {
+    if (mode_ != Mode::welcomed) return;
+    end_ = frame;
     ending_ = true;
     write_next();
   }
@@ -149,6 +154,8 @@ private:
       next = std::move(drawings_);
     } else if (snapshot_) {
       next = std::move(snapshot_);
+    } else if (end_) {
+      next = std::move(end_);
     } else {
       if (ending_) close("");
       return;
@@ -210,6 +217,7 @@ private:
   bool authenticated_ = false;
   std::deque<Frame> must_;
   Frame drawings_, snapshot_;
+  Frame end_;  // written last of all
   bool writing_ = false;
   bool ending_ = false;
   std::uint64_t snapshots_offered_ = 0, snapshots_dropped_ = 0;
@@ -393,8 +401,7 @@ void ObserverServer::finish(const Engine& engine, const std::string& reason, boo
         continue;
       }
       unflushed_.fetch_add(1);
-      c->offer(frame, Connection::Slot::must);
-      c->end();
+      c->end(frame);
     }
     end_offered_.store(true);
   });

@@ -80,11 +80,14 @@ WORLD:
   ASSERT_TRUE(process_until([&] { return window.last_status()->state == "paused"; }));
   const std::uint64_t paused_at = window.last_status()->step;
   process_until([] { return false; }, std::chrono::milliseconds(300));
-  EXPECT_EQ(window.last_status()->step, paused_at);
+  // The status says paused as soon as the pause is asked for; it takes effect between steps, so
+  // the step in flight then (slow on a busy machine, with an agent process) may still end.
+  const std::uint64_t held_at = window.last_status()->step;
+  EXPECT_LE(held_at - paused_at, 1u) << "paused at step " << paused_at;
   window.step_once();
-  EXPECT_TRUE(process_until([&] { return window.last_status()->step == paused_at + 1; }));
+  EXPECT_TRUE(process_until([&] { return window.last_status()->step == held_at + 1; }));
   window.resume();
-  EXPECT_TRUE(process_until([&] { return window.last_status()->step > paused_at + 10 && window.last_status()->state == "running"; }));
+  EXPECT_TRUE(process_until([&] { return window.last_status()->step > held_at + 10 && window.last_status()->state == "running"; }));
 
   std::vector<qint64> pids;
   for (const gui::ChildProcess* c : window.processes()) pids.push_back(c->pid());

@@ -37,6 +37,9 @@ SerialRobotConfig RobotBench::config() const {
   SerialRobotConfig c;
   c.serial = link_;
   c.connect_timeout = std::chrono::milliseconds(2000);
+  // The simulated robot falls silent whenever a busy machine leaves ascari-robot-sim waiting
+  // for a core: half a second of that is not the silent robot the driver's default is for.
+  c.frame_timeout = std::chrono::milliseconds(2000);
   c.command_horizon = 0.02;  // the tests stream commands every 20 ms, as a CONTROL_PERIOD of 0.02 would
   return c;
 }

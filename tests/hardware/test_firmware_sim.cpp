@@ -37,11 +37,11 @@ void drive(SerialRobot& robot, double v, double w, std::chrono::milliseconds dur
   every_20ms(duration, [&] { robot.command_velocities(v, w); });
 }
 
-// Drives until the motor report satisfies `reached` (at most 3 s): robust to a slow machine,
+// Drives until the motor report satisfies `reached` (at most 10 s): robust to a slow machine,
 // where the simulated robot may lag the wall clock.
 bool drive_until(const RobotBench& bench, SerialRobot& robot, double v, double w,
                  const std::function<bool(const MotorSample&)>& reached) {
-  const auto deadline = std::chrono::steady_clock::now() + 3s;
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
   while (std::chrono::steady_clock::now() < deadline) {
     robot.command_velocities(v, w);
     const std::vector<MotorSample> samples = bench.samples();
@@ -53,9 +53,10 @@ bool drive_until(const RobotBench& bench, SerialRobot& robot, double v, double w
 
 bool at_speed_limit(const MotorSample& s) { return s.left_pwm == 204 && s.right_pwm == 204; }  // 0.4 / 0.5 * 255
 
-// Waits for a status frame that satisfies `ready`.
+// Waits for a status frame that satisfies `ready` (at most 5 s: the robot may lag the wall
+// clock on a slow machine).
 RobotStatus wait_status(const SerialRobot& robot, const std::function<bool(const RobotStatus&)>& ready) {
-  const auto deadline = std::chrono::steady_clock::now() + 1s;
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
   RobotStatus s = robot.status();
   while (!ready(s) && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(10ms);
@@ -110,8 +111,9 @@ TEST(SerialFirmwareInSimavr, CommandsSetPwmDutyAndDirectionPins) {
   EXPECT_EQ((std::vector{s.left_in1, s.left_in2, s.right_in3, s.right_in4}), (std::vector{1, 0, 1, 0}));
   EXPECT_NEAR(s.left_speed, 0.4, 1e-3);
 
-  robot.stop();  // at once, not at the next control period
-  ASSERT_TRUE(bench.wait_for([](const MotorSample& m) { return stopped(m); }, 100ms));
+  robot.stop();  // at once, not at the next control period: measured on the robot's clock
+  ASSERT_TRUE(bench.wait_for([](const MotorSample& m) { return stopped(m); }, 5s));
+  EXPECT_LT(stop_delay(bench.samples()), 0.02);
   s = bench.samples().back();
   EXPECT_EQ((std::vector{s.left_in1, s.left_in2, s.right_in3, s.right_in4}), (std::vector{0, 0, 0, 0}));
 
@@ -136,9 +138,21 @@ TEST(SerialFirmwareInSimavr, OdometryComesBackAndAgreesWithTheMotors) {
   const SerialSensor sensor({"x", "y", "theta"});
   const std::vector<double> command{1.0, 0.0};
   ASSERT_TRUE(drive_until(bench, robot, 1.0, 0, at_speed_limit));
-  every_20ms(200ms, [&] { actuator.send(robot, command); });
+  // 0.2 s at the limit on the robot's clock, however far the simulated robot lags the wall's.
+  const double at_limit = bench.samples().back().t;
+  const auto give_up = std::chrono::steady_clock::now() + 5s;
+  while (bench.samples().back().t < at_limit + 0.2 && std::chrono::steady_clock::now() < give_up) {
+    actuator.send(robot, command);
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_GE(bench.samples().back().t, at_limit + 0.2) << "the robot's clock stood still";
 
-  const RobotOdometry a = robot.next_odometry(), b = robot.next_odometry();
+  // Still commanding between the two frames: a host that fell silent would have the watchdog
+  // stop the robot in 150 ms of its time.
+  actuator.send(robot, command);
+  const RobotOdometry a = robot.next_odometry();
+  actuator.send(robot, command);
+  const RobotOdometry b = robot.next_odometry();
   EXPECT_NEAR(b.v, 0.4, 1e-6);
   EXPECT_NEAR(b.left_speed, 0.4, 1e-6);
   EXPECT_NEAR(b.w, 0.0, 1e-6);
@@ -168,7 +182,8 @@ TEST(SerialFirmwareInSimavr, TheWatchdogStopsTheMotorsWithin200ms) {
   SerialRobot robot(bench.config());
   robot.enable();
   ASSERT_TRUE(drive_until(bench, robot, 1.0, 0, at_speed_limit));
-  std::this_thread::sleep_for(400ms);  // the host falls silent
+  // The host falls silent until the motors stop; how soon is measured on the robot's clock.
+  ASSERT_TRUE(bench.wait_for(stopped, 5s));
 
   const double delay = stop_delay(bench.samples());
   EXPECT_GE(delay, 0.140);  // the watchdog, not something earlier
@@ -214,7 +229,7 @@ TEST(SerialFirmwareInSimavr, BrokenFramesNeverActuate) {
   for (const MotorSample& s : bench.samples()) ASSERT_TRUE(stopped(s)) << "moved at t = " << s.t;
 
   bench.inject(wrapped(good));  // the same command, intact, does move it
-  EXPECT_TRUE(bench.wait_for(moving, 500ms));
+  EXPECT_TRUE(bench.wait_for(moving, 5s));
 }
 
 TEST(SerialFirmwareInSimavr, GarbageIsSkippedWithoutAReset) {
@@ -226,7 +241,7 @@ TEST(SerialFirmwareInSimavr, GarbageIsSkippedWithoutAReset) {
   Bytes garbage(600);
   for (std::uint8_t& b : garbage) b = static_cast<std::uint8_t>(random());
   bench.inject(garbage + wrapped(command_frame(1.0f, 0.0f)));
-  EXPECT_TRUE(bench.wait_for(moving, 500ms));
+  EXPECT_TRUE(bench.wait_for(moving, 5s));
 
   const RobotStatus after = wait_status(robot, [&](const RobotStatus& s) { return s.received > before.received; });
   EXPECT_GT(after.robot_time_ms, before.robot_time_ms);  // the same run of the firmware: no reset
@@ -242,8 +257,8 @@ TEST(SerialFirmwareInSimavr, ClosingTheDriverStopsTheRobot) {
     robot.enable();
     ASSERT_TRUE(drive_until(bench, robot, 1.0, 0, moving));
   }
-  std::this_thread::sleep_for(100ms);
-  EXPECT_LT(stop_delay(bench.samples()), 0.02);  // the stop frame, well before the watchdog
+  ASSERT_TRUE(bench.wait_for(stopped, 5s));
+  EXPECT_LT(stop_delay(bench.samples()), 0.02);  // the stop frame, well before the watchdog (robot's clock)
 }
 
 TEST(SerialFirmwareInSimavr, APulledCableIsAnErrorNotAHang) {
@@ -258,7 +273,9 @@ TEST(SerialFirmwareInSimavr, APulledCableIsAnErrorNotAHang) {
   EXPECT_EQ(message.rfind("reading " + bench.port() + " failed: ", 0), 0) << message;
   EXPECT_TRUE(message.ends_with("; was the robot unplugged?")) << message;
   EXPECT_EQ(error_of([&] { robot.command_accelerations(1, 0); }), message);
-  EXPECT_LT(std::chrono::steady_clock::now() - start, 1s);
+  // Told by the read that failed, not by the silence that follows: sooner than the driver
+  // would call the robot silent.
+  EXPECT_LT(std::chrono::steady_clock::now() - start, bench.config().frame_timeout);
 }
 
 TEST(SerialFirmwareInSimavr, ASilentRobotIsAnErrorUntilItTalksAgain) {

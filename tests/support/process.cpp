@@ -43,7 +43,7 @@ Process::Process(const std::vector<std::string>& argv, const std::vector<std::st
 }
 
 Process::~Process() {
-  if (!waited_ && pid_ > 0) {
+  if (!waited_ && !reaped_ && pid_ > 0) {
     kill(pid_, SIGKILL);
     waitpid(pid_, nullptr, 0);
   }
@@ -51,7 +51,14 @@ Process::~Process() {
   if (err_ >= 0) close(err_);
 }
 
-void Process::send(int signal) const { kill(pid_, signal); }
+void Process::send(int signal) const {
+  if (!reaped_) kill(pid_, signal);
+}
+
+bool Process::running() {
+  if (!reaped_ && !waited_ && waitpid(pid_, &status_, WNOHANG) == pid_) reaped_ = true;
+  return !reaped_ && !waited_;
+}
 
 ProcessResult Process::wait(std::chrono::milliseconds deadline) {
   ProcessResult result;
@@ -63,7 +70,7 @@ ProcessResult Process::wait(std::chrono::milliseconds deadline) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now()).count();
     if (left <= 0) {
       result.timed_out = true;
-      kill(pid_, SIGKILL);
+      send(SIGKILL);
       break;
     }
     if (poll(fds, 2, static_cast<int>(left)) < 0 && errno != EINTR) break;
@@ -78,8 +85,8 @@ ProcessResult Process::wait(std::chrono::milliseconds deadline) {
       }
     }
   }
-  int status = 0;
-  waitpid(pid_, &status, 0);
+  int status = status_;
+  if (!reaped_) waitpid(pid_, &status, 0);
   waited_ = true;
   if (WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
   if (WIFSIGNALED(status)) result.signal = WTERMSIG(status);

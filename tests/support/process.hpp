@@ -27,6 +27,9 @@ public:
 
   pid_t pid() const { return pid_; }
   void send(int signal) const;
+  // False once the child has exited (looked at without waiting); wait() still gives its output
+  // and status.
+  bool running();
   // Reads the output until the child exits or the deadline passes (then kills it).
   ProcessResult wait(std::chrono::milliseconds deadline = std::chrono::seconds(60));
 
@@ -34,6 +37,8 @@ private:
   pid_t pid_ = -1;
   int out_ = -1, err_ = -1;
   bool waited_ = false;
+  bool reaped_ = false;  // by running(): the pid may be another process's by now
+  int status_ = 0;
 };
 
 ProcessResult run(const std::vector<std::string>& argv, std::chrono::milliseconds deadline = std::chrono::seconds(60));

@@ -30,11 +30,15 @@ LiveServer::LiveServer(const std::string& config, const std::vector<std::string>
   std::vector<std::string> argv = {ASCARI_BIN_DIR "/" + program, config, "--observer-port", "0", "--observer-port-file", port_file};
   argv.insert(argv.end(), args.begin(), args.end());
   process_ = std::make_unique<Process>(argv);
-  for (int k = 0; k < 1000 && port_ == 0; ++k) {
+  // Loading the world and its plugins takes a few seconds of a busy machine: wait for the port
+  // as long as the server is starting, and no longer once it has given up.
+  const auto give_up = Clock::now() + std::chrono::seconds(30);
+  while (port_ == 0 && process_->running() && Clock::now() < give_up) {
     std::ifstream(port_file) >> port_;
     if (port_ == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  if (port_ == 0) throw std::runtime_error("the server wrote no observer port file");
+  if (port_ == 0) std::ifstream(port_file) >> port_;  // written just before it ended
+  if (port_ == 0) throw std::runtime_error("the server wrote no observer port file: " + process_->wait(std::chrono::seconds(1)).err);
 }
 
 std::string LiveServer::control(const std::string& command) const {
@@ -126,6 +130,16 @@ std::string Peer::read_line(std::chrono::milliseconds deadline) {
   return line;
 }
 
+std::optional<std::vector<std::uint8_t>> Peer::read_some(std::chrono::milliseconds deadline) {
+  pollfd f{fd_, POLLIN, 0};
+  if (::poll(&f, 1, static_cast<int>(std::max<long>(deadline.count(), 0))) <= 0) return std::vector<std::uint8_t>{};
+  std::vector<std::uint8_t> bytes(65536);
+  const ssize_t n = ::recv(fd_, bytes.data(), bytes.size(), 0);
+  if (n <= 0) return std::nullopt;
+  bytes.resize(static_cast<std::size_t>(n));
+  return bytes;
+}
+
 bool Peer::closed(std::chrono::milliseconds deadline) {
   const auto until = Clock::now() + deadline;
   std::uint8_t buffer[65536];
@@ -140,6 +154,21 @@ bool Peer::closed(std::chrono::milliseconds deadline) {
 
 std::vector<std::uint8_t> hello_frame(const std::string& token) {
   return observer::encode(observer::FrameType::hello, 0, observer::Hello{"test", token});
+}
+
+FrameReader::FrameReader(int port, const std::string& token) : peer_(port) { peer_.send(hello_frame(token)); }
+
+std::optional<FrameReader::Frame> FrameReader::next(std::chrono::milliseconds deadline) {
+  const auto until = Clock::now() + deadline;
+  for (;;) {
+    if (const auto frame = frames_.next()) return Frame{frame->header, {frame->payload.begin(), frame->payload.end()}};
+    if (closed_) return std::nullopt;
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - Clock::now());
+    if (left.count() <= 0) return std::nullopt;
+    const std::optional<std::vector<std::uint8_t>> bytes = peer_.read_some(left);
+    if (!bytes) closed_ = true;
+    else frames_.append(*bytes);
+  }
 }
 
 }  // namespace ascari::test

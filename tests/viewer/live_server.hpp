@@ -3,12 +3,14 @@
 // a line of the control channel).
 #pragma once
 
+#include "observer_format.hpp"
 #include "process.hpp"
 
 #include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -51,6 +53,9 @@ public:
   std::string read_line(std::chrono::milliseconds deadline = std::chrono::seconds(5));
   // Bytes until `count` arrived, the server closed, or the deadline passed.
   std::vector<std::uint8_t> read(std::size_t count, std::chrono::milliseconds deadline);
+  // What arrives first within the deadline (empty: nothing did); nullopt once the server has
+  // closed the connection.
+  std::optional<std::vector<std::uint8_t>> read_some(std::chrono::milliseconds deadline);
   // True once the server has closed the connection (within the deadline).
   bool closed(std::chrono::milliseconds deadline);
   void close();
@@ -60,5 +65,27 @@ private:
 };
 
 std::vector<std::uint8_t> hello_frame(const std::string& token = "");
+
+// An observer that takes every frame the server sends, one by one and in order, straight off
+// its socket. The viewer's client announces a changed scene once per batch of bytes it reads,
+// so when two snapshots arrive together a test listening to it sees only the second; here
+// nothing is merged.
+class FrameReader {
+public:
+  struct Frame {
+    observer::FrameHeader header;
+    std::vector<std::uint8_t> payload;
+  };
+  explicit FrameReader(int port, const std::string& token = "");
+  // The next frame; nullopt when the server closed the connection first, or when no whole
+  // frame came within the deadline.
+  std::optional<Frame> next(std::chrono::milliseconds deadline);
+  bool closed() const { return closed_; }
+
+private:
+  Peer peer_;
+  observer::FrameSplitter frames_{observer::max_published_payload};
+  bool closed_ = false;
+};
 
 }  // namespace ascari::test

@@ -59,7 +59,9 @@ nlohmann::json stats_of(const std::string& file) { return nlohmann::json::parse(
 TEST(LiveObservers, AnObserverSeesTheStatesOfTheRecord) {
   const std::string config = unicycles("recorded", 6, 2);
   const std::string record = temp_path("recorded.csv");
-  LiveServer server(config, {"--rtf", "4", "--record", record, "--quiet", "--paused"});
+  // At real time: 60 snapshots in 2 s, so that the test, which looks at the scene only when
+  // it gets to run (and then at the latest snapshot), sees at least 10 even on a busy machine.
+  LiveServer server(config, {"--rtf", "1", "--record", record, "--quiet", "--paused"});
 
   viewer::Scene scene;
   viewer::ObserverClient client(scene, "127.0.0.1", static_cast<quint16>(server.port()), "");
@@ -122,13 +124,31 @@ WORLD:
 )");
   const std::string stats = temp_path("events.json");
   LiveServer server(config, {"--rtf", "2", "--stats", stats, "--paused"});
-  viewer::Scene scene;
-  viewer::ObserverClient client(scene, "127.0.0.1", static_cast<quint16>(server.port()), "");
+  // Counted frame by frame: every snapshot's events, not only the latest one's at each repaint.
+  FrameReader observer(server.port());
+  std::optional<FrameReader::Frame> frame = observer.next(std::chrono::seconds(5));
+  ASSERT_TRUE(frame && frame->header.type == observer::FrameType::world);
+  observer::World world;
+  wire::decode_payload(frame->payload, world);
+  server.control("resume");
   std::map<observer::Event::Kind, std::uint64_t> seen;
-  std::uint64_t omitted = 0;
-  bool ended = false;
-  QObject::connect(&client, &viewer::ObserverClient::scene_changed, [&] {
-    const observer::Snapshot& s = scene.snapshot();
+  std::uint64_t omitted = 0, snapshots = 0;
+  std::optional<observer::End> end;
+  std::size_t frames_after_end = 0;
+  while ((frame = observer.next(std::chrono::seconds(10)))) {
+    if (end) {
+      ++frames_after_end;
+      continue;
+    }
+    if (frame->header.type == observer::FrameType::end) {
+      wire::decode_payload(frame->payload, end.emplace());
+      continue;
+    }
+    if (frame->header.type != observer::FrameType::snapshot) continue;
+    observer::Snapshot s;
+    wire::decode_payload(frame->payload, s);
+    s.validate(world);
+    ++snapshots;
     omitted += s.events_omitted;
     for (const observer::Event& e : s.events) {
       ++seen[e.kind];
@@ -140,18 +160,20 @@ WORLD:
         EXPECT_EQ(s.names[e.reason], "random loss");
       }
     }
-  });
-  QObject::connect(&client, &viewer::ObserverClient::ended, [&] { ended = true; });
-  client.start();
-  ASSERT_TRUE(process_until([&] { return scene.has_world(); }, std::chrono::seconds(5)));
-  server.control("resume");
-  ASSERT_TRUE(process_until([&] { return ended; }, std::chrono::seconds(10)));
+  }
+  EXPECT_TRUE(observer.closed()) << "the server closes after the end frame";
+  ASSERT_TRUE(end) << "no end frame";
+  EXPECT_EQ(end->reason, "finished");
+  EXPECT_EQ(frames_after_end, 0u) << "the end frame is the last: the last state comes before it";
   const ProcessResult result = server.wait();
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const nlohmann::json j = stats_of(stats);
+  EXPECT_GT(snapshots, 1u);
   EXPECT_EQ(omitted, 0u);  // far fewer than a snapshot's worth
   EXPECT_GT(seen[observer::Event::Kind::dropped], 0u);
-  // Every snapshot reached this observer (the server says so): then every event did.
+  // Every snapshot reached this observer (the server says so): then every event did. An
+  // observer that lags is by design sent fewer snapshots, and the events of one replaced
+  // before it was written are not sent to that observer.
   if (result.err.find("took the last frames; sent all") != std::string::npos) {
     EXPECT_EQ(seen[observer::Event::Kind::sent], j["messages_sent"].get<std::uint64_t>());
     EXPECT_EQ(seen[observer::Event::Kind::delivered], j["messages_delivered"].get<std::uint64_t>());
@@ -205,7 +227,10 @@ WORLD:
 TEST(LiveObservers, BadFramesAndVanishingPeersLeaveTheServerRunning) {
   const std::string config = unicycles("attacked", 4, 3);
   const std::string stats = temp_path("attacked.json");
-  LiveServer server(config, {"--rtf", "3", "--stats", stats});
+  // Paused until every attack is done: a run that ended first would refuse the later ones at
+  // the door (a busy machine may take longer than the run for them). A paused server serves
+  // connections and sends snapshots as a running one does.
+  LiveServer server(config, {"--rtf", "3", "--stats", stats, "--paused"});
 
   const auto refused = [&](const std::vector<std::uint8_t>& bytes) {
     Peer p(server.port());
@@ -246,6 +271,7 @@ TEST(LiveObservers, BadFramesAndVanishingPeersLeaveTheServerRunning) {
   Peer good(server.port());
   good.send(hello_frame());
   EXPECT_GT(good.read(5000, std::chrono::seconds(3)).size(), 1000u);
+  EXPECT_EQ(server.control("resume").rfind("ok ", 0), 0u);
   const ProcessResult result = server.wait();
   EXPECT_EQ(result.exit_code, 0) << result.err;
   EXPECT_EQ(stats_of(stats)["steps"], 300);
@@ -255,35 +281,88 @@ TEST(LiveObservers, BadFramesAndVanishingPeersLeaveTheServerRunning) {
 }
 
 TEST(LiveObservers, FrozenObserversNeitherSlowTheRunNorGrowItsMemory) {
-  // 4000 agents: 160 kB per snapshot, so that frozen observers fill their sockets within the run.
-  const std::string config = unicycles("frozen", 4000, 3);
-  const std::string stats = temp_path("frozen.json");
-  LiveServer server(config, {"--rtf", "1", "--stats", stats, "--quiet", "--paused"});
+  // 4000 agents: 160 kB per snapshot (3 states and 2 commands each), so that frozen observers
+  // fill their sockets within the run. Parked, without control laws, on one thread: cheap to
+  // step, so that the run keeps real time on a busy machine (a pool's workers meet at every
+  // step, and each meeting waits for the last of them the machine gets round to).
+  const std::string config = write_config("frozen.yaml", R"(
+WORLD:
+  TIME_STEP: 0.01
+  DURATION: 3
+  BEHAVIORS:
+  - name: parked
+    states: [x, y, theta]
+    control_commands: [v, w]
+    DYNAMIC_MAP: {x: '0', y: '0', theta: '0'}
+  AGENTS:
+  - agent: r
+    COUNT: 4000
+    BEHAVIOR: parked
+    INITIAL: {x: 'i', y: 0, theta: 0}
+)");
+  // Two runs of that world side by side, both paced at real time and so under the same load:
+  // one with two observers that stop reading (a peer that never reads, a viewer stopped with
+  // SIGSTOP), its twin with one that takes everything. A busy machine may keep neither at real
+  // time, so the frozen-watched run's wall time is compared with its twin's, not with 3 s.
+  const std::string stats = temp_path("frozen.json"), twin_stats = temp_path("frozen-twin.json");
+  LiveServer server(config, {"--rtf", "1", "--threads", "1", "--stats", stats, "--quiet", "--paused"});
+  LiveServer twin(config, {"--rtf", "1", "--threads", "1", "--stats", twin_stats, "--quiet", "--paused"});
   Peer never_reads(server.port());
   never_reads.send(hello_frame());
   Process viewer({ASCARI_BIN_DIR "/ascari-viewer", "--server", "127.0.0.1:" + std::to_string(server.port())},
                  {"QT_QPA_PLATFORM=offscreen"});
-  const std::string watched =
-      server.status_until([](const std::string& s) { return status_field(s, "observers") == 2; }, std::chrono::seconds(20));
+  Peer reads_all(twin.port());
+  reads_all.send(hello_frame());
+  std::jthread reader([&](std::stop_token stop) {
+    while (!stop.stop_requested() && !reads_all.closed(std::chrono::milliseconds(100))) {
+    }
+  });
+  const auto observers_are = [](std::uint64_t n) { return [n](const std::string& s) { return status_field(s, "observers") == n; }; };
+  const std::string watched = server.status_until(observers_are(2), std::chrono::seconds(20));
   ASSERT_EQ(status_field(watched, "observers"), 2u) << watched;
+  const std::string twin_watched = twin.status_until(observers_are(1), std::chrono::seconds(20));
+  ASSERT_EQ(status_field(twin_watched, "observers"), 1u) << twin_watched;
   viewer.send(SIGSTOP);
+  const auto resumed = Clock::now();
   server.control("resume");
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  twin.control("resume");
+  // Memory once the run is under way (its buffers in use), then its peak while the observers
+  // stay frozen: a server that queued what they do not take would grow by 160 kB a snapshot.
+  const std::string under_way = server.status_until([](const std::string& s) { return status_field(s, "step") >= 30; },
+                                                    std::chrono::seconds(20));
+  ASSERT_GE(status_field(under_way, "step"), 30u) << under_way;
   const long early = server.rss_kib();
   long peak = early;
-  while (status_field(server.control("status"), "step") < 280) {
+  const auto give_up = Clock::now() + std::chrono::seconds(30);
+  while (status_field(server.control("status"), "step") < 280 && Clock::now() < give_up) {
     peak = std::max(peak, server.rss_kib());
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // a sampling interval, not a wait for anything
   }
-  const auto finishing = Clock::now();
   const ProcessResult result = server.wait();
+  const auto exited = Clock::now();
   viewer.send(SIGCONT);
   viewer.send(SIGTERM);
   viewer.wait(std::chrono::seconds(5));
-  EXPECT_EQ(result.exit_code, 0) << result.err;
-  // Paced at real time: 3 s of steps, whoever watches; the end waits at most its linger.
-  EXPECT_NEAR(stats_of(stats)["wall_time"].get<double>(), 3.0, 0.15);
-  EXPECT_LT(Clock::now() - finishing, std::chrono::seconds(2));
+  const ProcessResult twin_result = twin.wait();
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  ASSERT_EQ(twin_result.exit_code, 0) << twin_result.err;
+  const double wall = stats_of(stats)["wall_time"].get<double>(), twin_wall = stats_of(twin_stats)["wall_time"].get<double>();
+  const double ending = std::chrono::duration<double>(exited - resumed).count() - wall;
+  RecordProperty("wall_time", std::to_string(wall));
+  RecordProperty("twin_wall_time", std::to_string(twin_wall));
+  RecordProperty("ending", std::to_string(ending));
+  RecordProperty("rss_growth_kib", std::to_string(peak - early));
+  // Paced at real time: 3 s of steps at least, whoever watches.
+  EXPECT_GE(wall, 3.0 - 0.02);
+  // Not held up by the frozen observers: a run that waited for them would wait for good once
+  // their sockets were full (they never drain), or, with a time-out per write, lose that time
+  // at each of its ~90 snapshots; side by side with its twin, which no observer holds up, it
+  // may differ only by how the machine shared itself out between the two (a few ms when both
+  // keep real time, a tenth when the machine is too busy for that).
+  EXPECT_LT(wall, twin_wall * 1.1 + 0.2) << "the twin watched by an observer that reads took " << twin_wall << " s";
+  // The end waits at most its linger for them: from the end of the steps (the run's wall time
+  // after the resume) to the exit is the linger and the process ending.
+  EXPECT_LT(ending, 2.0) << "the server ended " << ending << " s after its last step";
   EXPECT_LT(peak - early, 16 * 1024) << "resident memory grew from " << early << " to " << peak << " KiB";
   // Both frozen observers were sent fewer snapshots, and told the server nothing.
   EXPECT_NE(result.err.find("observer test (127.0.0.1:"), std::string::npos) << result.err;

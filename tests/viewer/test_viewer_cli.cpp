@@ -68,12 +68,19 @@ class ViewerLive : public testing::TestWithParam<bool> {};
 TEST_P(ViewerLive, ScreenshotOfALiveRunAfterNSteps) {
   const bool in_process = GetParam();
   const std::string config = still_world(in_process ? "live-shot-process" : "live-shot");
-  LiveServer server = in_process ? LiveServer(config, {"--rtf", "4", "--quiet", "--process-agents", "guard"}, "ascari-launch")
-                                 : LiveServer(config, {"--rtf", "4", "--quiet"});
+  // Paused until the viewer is attached: the run takes half a second, and a busy machine may
+  // take longer than that to start a viewer.
+  LiveServer server = in_process ? LiveServer(config, {"--rtf", "4", "--quiet", "--paused", "--process-agents", "guard"}, "ascari-launch")
+                                 : LiveServer(config, {"--rtf", "4", "--quiet", "--paused"});
   const std::string png = temp_path(in_process ? "live-process.png" : "live.png");
   std::filesystem::remove(png);
-  const ProcessResult r = run({viewer_exe, "--server", "127.0.0.1:" + std::to_string(server.port()), "--screenshot", png, "--at-step", "50",
-                               "--size", "400x400", "--hide", "hud,names"});
+  Process viewer({viewer_exe, "--server", "127.0.0.1:" + std::to_string(server.port()), "--screenshot", png, "--at-step", "50", "--size",
+                  "400x400", "--hide", "hud,names"});
+  const std::string watched =
+      server.status_until([](const std::string& s) { return status_field(s, "observers") == 1; }, std::chrono::seconds(20));
+  ASSERT_EQ(status_field(watched, "observers"), 1u) << watched;
+  EXPECT_EQ(server.control("resume").rfind("ok ", 0), 0u);
+  const ProcessResult r = viewer.wait();
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(server.wait().exit_code, 0);
   const QImage image(QString::fromStdString(png));
