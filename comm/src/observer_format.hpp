@@ -14,6 +14,7 @@
 #include <cereal/types/common.hpp>  // the enums
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -24,7 +25,7 @@ namespace ascari::observer {
 using wire::ProtocolError;
 
 inline constexpr std::uint32_t magic = 0x314F5341;  // "ASO1" on the wire
-inline constexpr std::uint16_t protocol_version = 2;  // 2: snapshots say who can hear whom
+inline constexpr std::uint16_t protocol_version = 3;  // 2: snapshots say who can hear whom; 3: events carry distance and RSSI
 inline constexpr std::size_t header_size = 20;
 inline constexpr std::uint32_t max_hello_payload = 4096;            // what an observer may send
 inline constexpr std::uint32_t max_published_payload = 256u << 20;  // what a viewer accepts
@@ -152,7 +153,11 @@ struct Event {
   std::uint32_t topic = 0;     // index into Snapshot::names
   std::int32_t stage = -1;     // dropped: the stage of the chain that dropped it
   std::uint32_t reason = 0;    // dropped: index into Snapshot::names
-  template <class Archive> void serialize(Archive& a) { a(kind, sender, receiver, topic, stage, reason); }
+  // delivered and dropped: between sender and receiver in the states the channel routed the
+  // message by (m), and the RSSI a stage set (dBm); NaN when unknown, as in a trace.
+  double distance = std::numeric_limits<double>::quiet_NaN();
+  double rssi = std::numeric_limits<double>::quiet_NaN();
+  template <class Archive> void serialize(Archive& a) { a(kind, sender, receiver, topic, stage, reason, distance, rssi); }
 };
 
 // Whom one sender could reach when it last sent (within the last second of simulated time),

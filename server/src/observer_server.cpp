@@ -475,7 +475,8 @@ void ObserverServer::publish_staged() {
   };
   for (const MessageEvent& e : t.events)
     s.events.push_back({static_cast<observer::Event::Kind>(e.kind), e.sender, e.receiver, name(e.topic), e.stage,
-                        e.kind == MessageEvent::Kind::dropped ? name(e.reason) : 0});
+                        e.kind == MessageEvent::Kind::dropped ? name(e.reason) : 0,
+                        e.kind == MessageEvent::Kind::sent ? Reception::unknown : e.reception.distance(), e.reception.rssi});
   s.events_omitted = t.events_omitted;
   s.hearing_known = t.hearing_known;
   s.hearing.swap(t.hearing);

@@ -51,7 +51,7 @@ World small_world() {
 
 TEST(ObserverFormat, HeaderLayoutIsFixedLittleEndian) {
   const std::vector<std::uint8_t> frame = encode(FrameType::snapshot, 0x1122334455667788ull, End{"x", false});
-  const std::vector<std::uint8_t> expected = {'A', 'S', 'O', '1', 2, 0, 4, 0, static_cast<std::uint8_t>(frame.size() - header_size), 0, 0, 0,
+  const std::vector<std::uint8_t> expected = {'A', 'S', 'O', '1', observer::protocol_version, 0, 4, 0, static_cast<std::uint8_t>(frame.size() - header_size), 0, 0, 0,
                                               0x88, 0x77, 0x66, 0x55, 0x44, 0x33, 0x22, 0x11};
   EXPECT_EQ(std::vector<std::uint8_t>(frame.begin(), frame.begin() + header_size), expected);
   const FrameHeader h = decode_header(head(frame), max_published_payload);
@@ -76,7 +76,7 @@ TEST(ObserverFormat, PayloadsRoundTrip) {
   s.states = {1, 2, 3, 4, 5};
   s.commands = {0.5, -0.5};
   s.names = {"beacon", "random loss"};
-  s.events = {{Event::Kind::dropped, 0, 1, 0, 1, 1}};
+  s.events = {{Event::Kind::dropped, 0, 1, 0, 1, 1, 7.5, -81.25}};
   s.events_omitted = 3;
   s.hearing_known = true;
   s.hearing = {{1, {0}}};
@@ -85,6 +85,8 @@ TEST(ObserverFormat, PayloadsRoundTrip) {
   EXPECT_TRUE(back.paused);
   ASSERT_EQ(back.events.size(), 1u);
   EXPECT_EQ(back.events[0].kind, Event::Kind::dropped);
+  EXPECT_EQ(back.events[0].distance, 7.5);
+  EXPECT_EQ(back.events[0].rssi, -81.25);
   EXPECT_EQ(back.events[0].stage, 1);
   EXPECT_EQ(back.events_omitted, 3u);
   EXPECT_TRUE(back.hearing_known);
@@ -107,8 +109,8 @@ TEST(ObserverFormat, BadHeadersAreRefusedWithTheReason) {
   EXPECT_EQ(error_of([&] { decode_header(head(frame), max_hello_payload); }), "not the ASCARI observer protocol (bad magic bytes)");
   frame[0] = 'A';
   frame[4] = 1;
-  EXPECT_EQ(error_of([&] { decode_header(head(frame), max_hello_payload); }), "observer protocol version 1, this side speaks version 2");
-  frame[4] = 2;
+  EXPECT_EQ(error_of([&] { decode_header(head(frame), max_hello_payload); }), "observer protocol version 1, this side speaks version " + std::to_string(observer::protocol_version));
+  frame[4] = observer::protocol_version;
   frame[6] = 99;
   EXPECT_EQ(error_of([&] { decode_header(head(frame), max_hello_payload); }), "unknown observer frame type 99");
   frame[6] = 1;

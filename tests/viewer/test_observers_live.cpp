@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <csignal>
 #include <map>
 #include <thread>
@@ -155,6 +156,8 @@ WORLD:
       if (e.kind == observer::Event::Kind::sent) continue;
       EXPECT_EQ(std::abs(static_cast<int>(e.sender) - static_cast<int>(e.receiver)), 1) << "out of range";
       EXPECT_EQ(s.names[e.topic], "beacon");
+      EXPECT_DOUBLE_EQ(e.distance, 6.0) << "neighbours, 6 m apart";
+      EXPECT_TRUE(std::isnan(e.rssi)) << "no radio stage";
       if (e.kind == observer::Event::Kind::dropped) {
         EXPECT_EQ(e.stage, 1);
         EXPECT_EQ(s.names[e.reason], "random loss");
