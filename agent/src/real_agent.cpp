@@ -7,6 +7,7 @@
 #include "serial_agent_io.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -100,10 +101,12 @@ private:
         c.serial = v.as<std::string>();
       } else if (key == "baud") {
         c.baud = v.as<unsigned>();
+      } else if (key == "frame_timeout") {
+        c.frame_timeout = std::chrono::milliseconds(std::llround(v.as<double>() * 1000));
       } else if (const auto it = numbers.find(key); it != numbers.end()) {
         c.*(it->second) = v.as<double>();
       } else {
-        std::string known = "serial, baud";
+        std::string known = "serial, baud, frame_timeout";
         for (const auto& [name, field] : numbers) known += ", " + name;
         v.fail("ROBOT of agent '" + agent.name + "': unknown key '" + key + "' (known: " + known + ")");
       }

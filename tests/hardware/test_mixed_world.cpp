@@ -39,7 +39,7 @@ WORLD:
     BEHAVIOR: unicycle
     CONTROLLER: collision_avoidance
     INITIAL: {x: 0, y: 0, theta: 0}
-    ROBOT: {serial: )" << robot.port() << R"(, max_linear_speed: 0.3}
+    ROBOT: {serial: )" << robot.port() << R"(, max_linear_speed: 0.3, frame_timeout: 2}
     goal: [3, 0]
     v_max: 0.3
   - agent: s

@@ -32,7 +32,7 @@ WORLD:
     BEHAVIOR: unicycle
     CONTROLLER: go_to_goal
     INITIAL: {x: 1, y: 2, theta: 0}
-    ROBOT: {serial: )" << robot.port() << R"(, max_linear_speed: 0.3}
+    ROBOT: {serial: )" << robot.port() << R"(, max_linear_speed: 0.3, frame_timeout: 2}
     goal: [3, 2]
 )";
   // The firmware runs in simavr at real time at best, and falls behind on a busy machine: the
@@ -89,4 +89,36 @@ WORLD:
   const std::vector<MotorSample> samples = robot.samples();
   EXPECT_TRUE(std::any_of(samples.begin(), samples.end(), [](const MotorSample& s) { return s.left_pwm > 0 && s.right_pwm > 0; }));
   EXPECT_TRUE(robot.wait_for([](const MotorSample& s) { return s.left_pwm == 0 && s.right_pwm == 0; }));
+}
+
+TEST(RealAgentOnItsRobot, RobotKeysAreCheckedAtTheirPlace) {
+  const auto error_of = [](const std::string& robot) {
+    const std::string config = temp_path("robot_keys.yaml");
+    std::ofstream(config) << R"(
+WORLD:
+  TIME_STEP: 0.01
+  BEHAVIORS:
+  - name: unicycle
+    states: [x, y, theta]
+    control_commands: [v, w]
+    DYNAMIC_MAP: {x: 'v*cos(theta)', y: 'v*sin(theta)', theta: 'w'}
+  AGENTS:
+  - agent: r1
+    SIMULATED: 0
+    BEHAVIOR: unicycle
+    CONTROLLER: go_to_goal
+    INITIAL: {x: 0, y: 0, theta: 0}
+    ROBOT: )" + robot + R"(
+    goal: [1, 0]
+)";
+    Process agent({std::string(ASCARI_BIN_DIR) + "/ascari-agent", config, "--agent", "r1"});
+    const ProcessResult r = agent.wait(std::chrono::seconds(10));
+    EXPECT_NE(r.exit_code, 0);
+    return r.err;
+  };
+  const std::string misspelt = error_of("{serial: /dev/null, frame_timeuot: 2}");
+  EXPECT_NE(misspelt.find("robot_keys.yaml:15:47: ROBOT of agent 'r1'"), std::string::npos) << misspelt;
+  EXPECT_NE(misspelt.find("unknown key 'frame_timeuot' (known: serial, baud, frame_timeout, "), std::string::npos) << misspelt;
+  const std::string negative = error_of("{serial: /dev/null, frame_timeout: -1}");
+  EXPECT_NE(negative.find("frame_timeout must be positive"), std::string::npos) << negative;
 }
