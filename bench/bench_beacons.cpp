@@ -5,6 +5,8 @@
 //            and 2 engine threads; the same with every beacon sending in the same step (no
 //            offsets); for reference, the same beacons never sending (1 thread); and (also
 //            as part 10hz) the control laws at the beacons' rate, CONTROL_PERIOD 0.1
+//   native   the rtf world, offsets spread, with `dynamics: unicycle` (the bundled plugin)
+//            instead of the DYNAMIC_MAP, on 1 and 2 threads
 //   startup  that world: seconds from config text to the first step done (parse_world +
 //            PluginLoader + Engine construction + one step), and each part
 //   los      (issue 5) the rtf world, offsets spread, with COMMUNICATION [range, line_of_sight,
@@ -56,8 +58,11 @@ double since(Clock::time_point start) { return std::chrono::duration<double>(Clo
 // circles (v 1 m/s, w 0.1 rad/s, radius 10 m), so the positions the range stage sees change at
 // every step.
 const std::string spread = "'0.1*i/N'", none = "0", silent = "1000000";
+// The unicycle as the paper's DYNAMIC_MAP (the headline figures), or as the bundled plugin.
+const std::string expression_map = "DYNAMIC_MAP: {x: 'v*cos(theta)', y: 'v*sin(theta)', theta: 'w'}",
+                  native_unicycle = "dynamics: unicycle";
 std::string beacon_world(std::size_t agents, double side, const std::string& offset, const std::string& communication,
-                         double control_period = 0.01) {
+                         double control_period = 0.01, const std::string& dynamics = expression_map) {
   std::string text = fmt::format(R"(
 WORLD:
   TIME_STEP: 0.01
@@ -69,7 +74,7 @@ WORLD:
   - name: unicycle
     states: [x, y, theta]
     control_commands: [v, w]
-    DYNAMIC_MAP: {{x: 'v*cos(theta)', y: 'v*sin(theta)', theta: 'w'}}
+    {}
   AGENTS:
   - agent: b
     COUNT: N
@@ -83,7 +88,7 @@ WORLD:
     offset: {}
   COMMUNICATION:
 )",
-                                 control_period, agents, side, offset);
+                                 control_period, agents, side, dynamics, offset);
   text += communication;
   return text;
 }
@@ -248,6 +253,18 @@ void real_time(Figures& f, double seconds, const std::string* only_offset = null
   }
 }
 
+// The rtf world, offsets spread, with the unicycle as the bundled native plugin instead of the
+// DYNAMIC_MAP: what a user who names `dynamics: unicycle` gets.
+void real_time_native(Figures& f, double seconds) {
+  const std::string text = beacon_world(10000, 1000, spread, range_only, 0.01, native_unicycle);
+  for (unsigned threads : {1u, 2u}) {
+    const Rate r = measure(text, threads, seconds);
+    const std::string name = fmt::format("10000 beacons, offsets spread, native unicycle dynamics, {} thread{}", threads, threads == 1 ? "" : "s");
+    f.add(name + ": real-time factor (target >= 10x)", r.rtf, "{:.2f}x");
+    f.add(name + ": time per step", r.us_per_step, "{:.0f} us");
+  }
+}
+
 // Issue 5: [range, line_of_sight over 200 walls, radio], offsets spread; with [range] alone in
 // the same run for reference (not when only_threads, for profiling).
 void line_of_sight_radio(Figures& f, double seconds, unsigned only_threads = 0) {
@@ -318,6 +335,7 @@ int main(int argc, char** argv) {
     if (wants("startup")) startup(f);
     if (wants("rtf")) real_time(f, seconds);
     if (wants("rtf") || wants("10hz")) real_time_10hz(f, seconds);
+    if (wants("native")) real_time_native(f, seconds);
     if (wants("cost")) cost(f, seconds);
     if (wants("los")) line_of_sight_radio(f, seconds);
     for (unsigned threads : {1u, 2u}) {

@@ -19,9 +19,9 @@ void integrate(benchmark::State& bench, bool native, Integrator method) {
   Workspace workspace({model});
   StateDatabase db(world);
   for (std::size_t i = 0; i < db.size(); ++i) db.command(i)[0] = 1.0, db.command(i)[1] = 0.1;
-  IntegratedDynamics dynamics(0, method);
   for (auto _ : bench) {
-    for (std::size_t i = 0; i < db.size(); ++i) dynamics.advance(0.0, 0.001, db.state(i), db.command(i), workspace);
+    // As the engine does: every agent of the behaviour at once.
+    integrate_agents(method, workspace.evaluator(0), 0.0, 0.001, db.size(), db.states(0, db.size()), db.commands(0, db.size()), workspace);
     benchmark::ClobberMemory();
   }
   bench.SetItemsProcessed(bench.iterations() * static_cast<std::int64_t>(db.size()));

@@ -73,7 +73,7 @@ OutgoingMessage& Outbox::add() {
 }
 
 MailboxPort::MailboxPort(const AgentDirectory& agents, TopicDirectory& topics, std::uint32_t self, Mailbox& mailbox)
-    : agents_(&agents), topics_(&topics), self_(self), mailbox_(&mailbox) {}
+    : mailbox_(&mailbox), agents_(&agents), topics_(&topics), self_(self) {}
 
 std::uint32_t MailboxPort::open_topic(std::string_view topic, const TypeTag& type) {
   const std::uint32_t id = topics_->intern(topic);
@@ -146,7 +146,10 @@ void MailboxPort::check_types(const Topic& t, std::span<const IncomingMessage> m
 }
 
 std::span<const IncomingMessage> MailboxPort::take(std::uint32_t topic) {
-  Topic& t = open_.at(topic);
+  if (topic >= open_.size()) throw std::out_of_range("MailboxPort::take: topic " + std::to_string(topic) + " was not opened");
+  // Nothing unread nor taken on any topic (most agents, most steps): the topics are not even looked at.
+  if (!holding_) return {};
+  Topic& t = open_[topic];
   t.taken.clear();
   // Checked before anything is taken: a refused message leaves the topic as it was.
   if (topic == 0 && !fresh_.empty() && !fresh_taken_) {  // fresh_ is only ever for the first topic

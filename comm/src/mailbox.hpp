@@ -145,7 +145,9 @@ private:
   bool started_ = false;
 };
 
-class MailboxPort final : public MessagePort {
+// Aligned to a cache line, what accept() and take() read at every step first: with 10,000
+// agents each line of an agent's objects is a cache miss at each step.
+class alignas(64) MailboxPort final : public MessagePort {
 public:
   MailboxPort(const AgentDirectory& agents, TopicDirectory& topics, std::uint32_t self, Mailbox& mailbox);
 
@@ -167,16 +169,16 @@ private:
   void sort_into_topics(const Inbox& inbox);
   void check_types(const Topic& topic, std::span<const IncomingMessage> messages) const;
 
-  const AgentDirectory* agents_;
-  TopicDirectory* topics_;
-  std::uint32_t self_;
   Mailbox* mailbox_;
+  bool holding_ = false;  // fresh_, or some topic's unread or taken, is not empty
+  bool fresh_taken_ = false;
   std::vector<Topic> open_;  // by the number open_topic() returned
   // The last inbox, when all of it is for the only open topic and nothing older is unread:
   // take() then hands it out as it is, with no copy.
   Inbox fresh_;
-  bool fresh_taken_ = false;
-  bool holding_ = false;  // fresh_, or some topic's unread or taken, is not empty
+  const AgentDirectory* agents_;
+  TopicDirectory* topics_;
+  std::uint32_t self_;
 };
 
 }  // namespace ascari

@@ -4,12 +4,104 @@
 
 #include <muParser.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <optional>
 
 namespace ascari {
 
+namespace {
+
+// One bytecode instruction as evaluate_batch() runs it over a batch.
+struct Instruction {
+  mu::ECmdCode code = mu::cmUNKNOWN;
+  int argc = 0;                     // cmFUNC: its arguments, -n for a function of any number given n
+  std::size_t variable = 0;         // cmVAR, cmVARMUL, cmVARPOWn: its column
+  double factor = 0, offset = 0;    // cmVARMUL: variable * factor + offset; cmVAL: offset
+  mu::generic_callable_type function{};
+};
+
+struct BatchProgram {
+  std::vector<Instruction> instructions;
+  std::size_t depth = 0;      // of the stack, in values per set
+  std::size_t widest = 0;     // arguments of the widest function of any number of them
+};
+
+// muparser's bytecode as evaluate_batch() can run it, or nothing when it holds an instruction
+// that needs to run one set at a time (jumps of if-then-else, assignments, strings, bulk
+// functions). Every function the parsers here define is pure, so calling each over a whole
+// batch before the next gives the values of calling them set after set.
+std::optional<BatchProgram> translate(const mu::ParserByteCode& code, const double* variables, std::size_t variable_count,
+                                      std::size_t results) {
+  BatchProgram program;
+  std::size_t top = 0;
+  const mu::SToken* tokens = code.GetBase();
+  for (std::size_t k = 0; k < code.GetSize() && tokens[k].Cmd != mu::cmEND; ++k) {
+    const mu::SToken& token = tokens[k];
+    Instruction in;
+    in.code = token.Cmd;
+    std::size_t pops = 0;  // every instruction then pushes one value
+    switch (token.Cmd) {
+      case mu::cmVAL:
+        in.offset = token.Val.data2;
+        break;
+      case mu::cmVAR:
+      case mu::cmVARMUL:
+      case mu::cmVARPOW2:
+      case mu::cmVARPOW3:
+      case mu::cmVARPOW4:
+        if (token.Val.ptr < variables || token.Val.ptr >= variables + variable_count) return std::nullopt;
+        in.variable = static_cast<std::size_t>(token.Val.ptr - variables);
+        in.factor = token.Val.data;
+        in.offset = token.Val.data2;
+        break;
+      case mu::cmLE:
+      case mu::cmGE:
+      case mu::cmNEQ:
+      case mu::cmEQ:
+      case mu::cmLT:
+      case mu::cmGT:
+      case mu::cmADD:
+      case mu::cmSUB:
+      case mu::cmMUL:
+      case mu::cmDIV:
+      case mu::cmPOW:
+      case mu::cmLAND:
+      case mu::cmLOR:
+        pops = 2;
+        break;
+      case mu::cmFUNC:
+        if (token.Fun.argc > 3) return std::nullopt;
+        in.argc = token.Fun.argc;
+        in.function = token.Fun.cb;
+        pops = static_cast<std::size_t>(std::abs(token.Fun.argc));
+        if (token.Fun.argc < 0) program.widest = std::max(program.widest, pops);
+        break;
+      default:
+        return std::nullopt;
+    }
+    if (top < pops) return std::nullopt;
+    top = top - pops + 1;
+    program.depth = std::max(program.depth, top);
+    program.instructions.push_back(in);
+  }
+  if (top != results) return std::nullopt;
+  return program;
+}
+
+template <class Operation>
+void combine(double* a, const double* b, std::size_t count, Operation operation) {
+  for (std::size_t j = 0; j < count; ++j) a[j] = operation(a[j], b[j]);
+}
+
+}  // namespace
+
 struct CompiledExpressions::Parser {
   mu::Parser parser;
+  std::optional<BatchProgram> batch;
+  std::vector<double> stack;      // batch_size values per level
+  std::vector<double> arguments;  // of one call of a function of any number of them
 };
 
 namespace {
@@ -56,8 +148,14 @@ CompiledExpressions::CompiledExpressions(const std::vector<std::string>& express
     parser_->parser.Eval(n);  // compiles to bytecode now, not in the first step
     if (static_cast<std::size_t>(n) != count_)
       throw ExpressionError("expected " + std::to_string(count_) + " results, got " + std::to_string(n), 0);
+    parser_->batch = translate(parser_->parser.GetByteCode(), variables_.data(), variables_.size(), count_);
   } catch (const mu::Parser::exception_type& e) {
     rethrow(e);
+  }
+  columns_.assign(variables_.size() * batch_size, 0.0);
+  if (parser_->batch) {
+    parser_->stack.assign(parser_->batch->depth * batch_size, 0.0);
+    parser_->arguments.assign(parser_->batch->widest, 0.0);
   }
 }
 
@@ -67,6 +165,91 @@ void CompiledExpressions::evaluate(std::span<double> results) {
   int n = 0;
   const double* values = parser_->parser.Eval(n);
   for (std::size_t k = 0; k < count_; ++k) results[k] = values[k];
+}
+
+void CompiledExpressions::evaluate_batch(std::size_t count, double* results) {
+  Parser& p = *parser_;
+  if (!p.batch) {
+    for (std::size_t j = 0; j < count; ++j) {
+      for (std::size_t k = 0; k < variables_.size(); ++k) variables_[k] = columns_[k * batch_size + j];
+      evaluate({results + j * count_, count_});
+    }
+    return;
+  }
+  // The operations of muparser's ParseCmdCodeBulk, instruction by instruction, each over the
+  // batch. Built for a target with FMA, a * b + c here could be fused and then differ from the
+  // library's: CompiledExpressions.BatchGivesTheSameDoublesAsOneByOne would tell.
+  std::size_t top = 0;
+  auto level = [&](std::size_t k) { return p.stack.data() + k * batch_size; };
+  for (const Instruction& in : p.batch->instructions) {
+    const double* v = columns_.data() + in.variable * batch_size;
+    double* a = top >= 2 ? level(top - 2) : nullptr;  // the operands of a binary operation
+    double* b = top >= 1 ? level(top - 1) : nullptr;
+    switch (in.code) {
+      case mu::cmVAL: std::fill_n(level(top++), count, in.offset); break;
+      case mu::cmVAR: std::copy_n(v, count, level(top++)); break;
+      case mu::cmVARMUL: {
+        double* s = level(top++);
+        for (std::size_t j = 0; j < count; ++j) s[j] = v[j] * in.factor + in.offset;
+        break;
+      }
+      case mu::cmVARPOW2: {
+        double* s = level(top++);
+        for (std::size_t j = 0; j < count; ++j) s[j] = v[j] * v[j];
+        break;
+      }
+      case mu::cmVARPOW3: {
+        double* s = level(top++);
+        for (std::size_t j = 0; j < count; ++j) s[j] = v[j] * v[j] * v[j];
+        break;
+      }
+      case mu::cmVARPOW4: {
+        double* s = level(top++);
+        for (std::size_t j = 0; j < count; ++j) s[j] = v[j] * v[j] * v[j] * v[j];
+        break;
+      }
+      case mu::cmLE: combine(a, b, count, [](double x, double y) { return static_cast<double>(x <= y); }); --top; break;
+      case mu::cmGE: combine(a, b, count, [](double x, double y) { return static_cast<double>(x >= y); }); --top; break;
+      case mu::cmNEQ: combine(a, b, count, [](double x, double y) { return static_cast<double>(x != y); }); --top; break;
+      case mu::cmEQ: combine(a, b, count, [](double x, double y) { return static_cast<double>(x == y); }); --top; break;
+      case mu::cmLT: combine(a, b, count, [](double x, double y) { return static_cast<double>(x < y); }); --top; break;
+      case mu::cmGT: combine(a, b, count, [](double x, double y) { return static_cast<double>(x > y); }); --top; break;
+      case mu::cmADD: combine(a, b, count, [](double x, double y) { return x + y; }); --top; break;
+      case mu::cmSUB: combine(a, b, count, [](double x, double y) { return x - y; }); --top; break;
+      case mu::cmMUL: combine(a, b, count, [](double x, double y) { return x * y; }); --top; break;
+      case mu::cmDIV: combine(a, b, count, [](double x, double y) { return x / y; }); --top; break;
+      case mu::cmPOW: combine(a, b, count, [](double x, double y) { return mu::MathImpl<double>::Pow(x, y); }); --top; break;
+      case mu::cmLAND: combine(a, b, count, [](double x, double y) { return static_cast<double>(x && y); }); --top; break;
+      case mu::cmLOR: combine(a, b, count, [](double x, double y) { return static_cast<double>(x || y); }); --top; break;
+      case mu::cmFUNC:
+        if (in.argc == 0) {
+          double* s = level(top++);
+          for (std::size_t j = 0; j < count; ++j) s[j] = in.function.call_fun<0>();
+        } else if (in.argc == 1) {
+          for (std::size_t j = 0; j < count; ++j) b[j] = in.function.call_fun<1>(b[j]);
+        } else if (in.argc == 2) {
+          for (std::size_t j = 0; j < count; ++j) a[j] = in.function.call_fun<2>(a[j], b[j]);
+          --top;
+        } else if (in.argc == 3) {
+          double* first = level(top - 3);
+          for (std::size_t j = 0; j < count; ++j) first[j] = in.function.call_fun<3>(first[j], a[j], b[j]);
+          top -= 2;
+        } else {
+          const auto n = static_cast<std::size_t>(-in.argc);
+          top -= n - 1;
+          for (std::size_t j = 0; j < count; ++j) {
+            for (std::size_t i = 0; i < n; ++i) p.arguments[i] = level(top - 1 + i)[j];
+            level(top - 1)[j] = in.function.call_multfun(p.arguments.data(), -in.argc);
+          }
+        }
+        break;
+      default: break;  // translate() let no other instruction through
+    }
+  }
+  for (std::size_t e = 0; e < count_; ++e) {
+    const double* s = level(e);
+    for (std::size_t j = 0; j < count; ++j) results[j * count_ + e] = s[j];
+  }
 }
 
 void check_expression(const std::string& expression, const std::vector<std::string>& variable_names,

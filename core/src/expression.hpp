@@ -27,21 +27,37 @@ private:
 
 // Several expressions over one block of variables, compiled together into one bytecode
 // program; evaluate() computes all of them in one pass. Not thread-safe: one per thread.
+//
+// evaluate_batch() computes them for up to batch_size sets of variables at once, each
+// bytecode instruction over the whole batch: the same operations on the same doubles as
+// evaluate(), so the same results bit for bit, without muparser's dispatch per instruction and
+// evaluation (most of its cost for short expressions). Programs it cannot run that way
+// (if-then-else, assignments, string or bulk functions) are evaluated one set at a time.
 class CompiledExpressions {
 public:
+  static constexpr std::size_t batch_size = 64;
+
   CompiledExpressions(const std::vector<std::string>& expressions, const std::vector<std::string>& variable_names,
                       const NamedValues& constants);
   ~CompiledExpressions();
   CompiledExpressions(const CompiledExpressions&) = delete;
   CompiledExpressions& operator=(const CompiledExpressions&) = delete;
 
+  std::size_t size() const { return count_; }
+
   // The variables, in the order of variable_names: write them, then evaluate.
   std::span<double> variables() { return variables_; }
   void evaluate(std::span<double> results);
 
+  // Variable k of the batch's set j is batch_column(k)[j]: write them, then evaluate_batch.
+  std::span<double> batch_column(std::size_t variable) { return {columns_.data() + variable * batch_size, batch_size}; }
+  // Sets 0 .. count - 1 (count <= batch_size): result e of set j goes to results[j * size() + e].
+  void evaluate_batch(std::size_t count, double* results);
+
 private:
   struct Parser;
   std::vector<double> variables_;
+  std::vector<double> columns_;  // batch_size values per variable
   std::unique_ptr<Parser> parser_;
   std::size_t count_;
 };

@@ -7,6 +7,8 @@ namespace ascari {
 StateDatabase::StateDatabase(const WorldConfig& world) : behaviors_(&world.behaviors) {
   std::size_t state_offset = 0, command_offset = 0;
   agents_.reserve(world.agents.size());
+  state_at_.push_back(0);
+  command_at_.push_back(0);
   for (const AgentConfig& a : world.agents) {
     const BehaviorConfig& b = world.behaviors[a.behavior];
     agents_.push_back({a.name, a.behavior, a.simulated, a.area, a.parameters, state_offset, b.states.size(), command_offset,
@@ -14,6 +16,8 @@ StateDatabase::StateDatabase(const WorldConfig& world) : behaviors_(&world.behav
     by_name_.emplace(a.name, agents_.size() - 1);
     state_offset += b.states.size();
     command_offset += b.commands.size();
+    state_at_.push_back(state_offset);
+    command_at_.push_back(command_offset);
   }
   states_.assign(state_offset, 0.0);
   commands_.assign(command_offset, 0.0);

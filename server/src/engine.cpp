@@ -24,9 +24,12 @@ Engine::Engine(const WorldConfig& world, PluginLoader& plugins, unsigned threads
     const AgentConfig& a = world.agents[i];
     // A real agent's state comes from outside, and its law runs in its own process.
     if (a.simulated) {
-      dynamics_.push_back(std::make_unique<IntegratedDynamics>(a.behavior, world.integrator));
-    } else {
-      dynamics_.push_back(std::make_unique<ExternalState>());
+      const bool extends_run = !integration_runs_.empty() && integration_runs_.back().end == i && integration_runs_.back().behavior == a.behavior;
+      if (extends_run) {
+        ++integration_runs_.back().end;
+      } else {
+        integration_runs_.push_back({i, i + 1, a.behavior});
+      }
     }
     const bool local_law = !a.controller.empty() && !remote[i] && a.simulated;
     ports_.push_back(local_law ? std::make_unique<MailboxPort>(directory_, topics_, static_cast<std::uint32_t>(i), mailboxes_[i]) : nullptr);
@@ -69,8 +72,22 @@ void Engine::control(std::size_t begin, std::size_t end, double t, std::uint64_t
 
 void Engine::integrate(unsigned worker, std::size_t begin, std::size_t end, double t) {
   Workspace& workspace = workspaces_[worker];
-  for (std::size_t i = begin; i < end; ++i)
-    if (!database_.frozen(i)) dynamics_[i]->advance(t, world_->time_step, database_.state(i), database_.command(i), workspace);
+  auto run = std::partition_point(integration_runs_.begin(), integration_runs_.end(), [&](const IntegrationRun& r) { return r.end <= begin; });
+  for (; run != integration_runs_.end() && run->begin < end; ++run) {
+    const std::size_t last = std::min(end, run->end);
+    // Frozen agents keep their state: the stretches between them are integrated.
+    for (std::size_t i = std::max(begin, run->begin); i < last;) {
+      if (database_.frozen(i)) {
+        ++i;
+        continue;
+      }
+      std::size_t j = i + 1;
+      while (j < last && !database_.frozen(j)) ++j;
+      integrate_agents(world_->integrator, workspace.evaluator(run->behavior), t, world_->time_step, j - i, database_.states(i, j),
+                       database_.commands(i, j), workspace);
+      i = j;
+    }
+  }
 }
 
 template <class Pass>

@@ -89,7 +89,12 @@ private:
   std::vector<std::unique_ptr<MailboxPort>> ports_;
   MessageRouter router_;
   std::vector<std::shared_ptr<const BehaviorModel>> models_;
-  std::vector<std::unique_ptr<DynamicsModule>> dynamics_;
+  // Consecutive simulated agents of one behaviour, whose states and commands lie side by side
+  // in the database: integrated together. Real agents are in none.
+  struct IntegrationRun {
+    std::size_t begin, end, behavior;
+  };
+  std::vector<IntegrationRun> integration_runs_;
   std::vector<std::unique_ptr<ControlLawHost>> control_laws_;  // null for agents without CONTROLLER
   std::vector<std::unique_ptr<WorldPluginHost>> world_plugins_;
   std::vector<Workspace> workspaces_;                          // one per thread

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <vector>
 
 using namespace ascari;
 
@@ -64,4 +66,48 @@ TEST(RandomStream, IsSpecifiedBitForBit) {
   EXPECT_NE(derive_seed(1, "agent/a"), derive_seed(1, "agent/b"));
   EXPECT_NE(derive_seed(1, "agent/a"), derive_seed(2, "agent/a"));
   EXPECT_EQ(derive_seed(1, "agent/a"), derive_seed(1, "agent/a"));
+}
+
+namespace {
+
+// Values that exercise rounding, signs and zeros; the same for every run.
+std::vector<double> test_values(std::size_t count, std::uint64_t seed) {
+  RandomStream random(seed);
+  std::vector<double> values;
+  const double special[] = {0.0, -0.0, 1.0, -1.0, 0.5, 3.0, 1e-300, -7.25e12};
+  for (std::size_t k = 0; k < count; ++k) values.push_back(k % 5 == 0 ? special[(k / 5) % 8] : random.uniform(-10, 10));
+  return values;
+}
+
+// evaluate_batch() against evaluate() (muparser's own evaluation), bit for bit.
+void expect_batch_as_one_by_one(const std::vector<std::string>& expressions, std::size_t count) {
+  const std::vector<std::string> names = {"x", "y", "t"};
+  CompiledExpressions one(expressions, names, {{"gain", 2.5}}), batch(expressions, names, {{"gain", 2.5}});
+  const std::vector<double> inputs = test_values(names.size() * count, 11);
+  std::vector<double> expected(count * expressions.size()), got(count * expressions.size());
+  for (std::size_t j = 0; j < count; ++j) {
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      one.variables()[k] = inputs[j * names.size() + k];
+      batch.batch_column(k)[j] = inputs[j * names.size() + k];
+    }
+    one.evaluate({expected.data() + j * expressions.size(), expressions.size()});
+  }
+  batch.evaluate_batch(count, got.data());
+  for (std::size_t r = 0; r < got.size(); ++r)
+    EXPECT_EQ(std::memcmp(&got[r], &expected[r], sizeof(double)), 0)
+        << expressions[r % expressions.size()] << " for set " << r / expressions.size() << ": " << got[r] << " vs " << expected[r];
+}
+
+}  // namespace
+
+TEST(CompiledExpressions, BatchGivesTheSameDoublesAsOneByOne) {
+  for (std::size_t count : {std::size_t{1}, std::size_t{37}, CompiledExpressions::batch_size}) {
+    expect_batch_as_one_by_one({"y*cos(x)", "y*sin(x)", "t"}, count);
+    expect_batch_as_one_by_one({"2*x + 1", "x - 3*y", "x^2", "x^3", "x^4", "abs(x)^y", "x/y", "-x + gain*t", "3"}, count);
+    expect_batch_as_one_by_one({"(x<y) + 2*(x>=y) + 4*(x==y) + 8*(x!=y) + 16*(x<=y) + 32*(x>y)", "(x > 0 && y < 0) || t == 0"}, count);
+    expect_batch_as_one_by_one({"atan2(y, x)", "hypot(x, y)", "fmod(x, 3)", "wrap(10*x)", "floor(x) + ceil(y)"}, count);
+    expect_batch_as_one_by_one({"min(x, y, 2)", "max(x, y)", "sum(x, y, t, 1)", "sqrt(abs(x)) * exp(y/10) + log(abs(t) + 1)"}, count);
+    // If-then-else is run set by set: the same results all the same.
+    expect_batch_as_one_by_one({"x > 0 ? y : -y", "t"}, count);
+  }
 }

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <vector>
 
 using namespace ascari;
 
@@ -117,4 +119,27 @@ WORLD:
   double s[1] = {0};
   for (int k = 0; k < 10; ++k) integrate_step(Integrator::rk4, w.evaluator(0), k * 0.1, 0.1, s, {}, w);
   EXPECT_NEAR(s[0], 1.5, 1e-12);  // integral of 3t over [0, 1]
+}
+
+// The engine integrates the agents of a behaviour together, in batches: each agent must end
+// where it would alone, bit for bit, for both integrators, the map and the plugin.
+TEST_P(Integration, AgentsTogetherEndAsEachAlone) {
+  const std::size_t agents = 2 * Workspace::batch + 7;
+  std::vector<double> together(3 * agents), commands(2 * agents);
+  for (std::size_t a = 0; a < agents; ++a) {
+    together[3 * a] = 0.1 * static_cast<double>(a);
+    together[3 * a + 1] = -0.3 * static_cast<double>(a);
+    together[3 * a + 2] = 0.05 * static_cast<double>(a) - 2;
+    commands[2 * a] = 1.0 + 0.01 * static_cast<double>(a);
+    commands[2 * a + 1] = 0.2 - 0.003 * static_cast<double>(a);
+  }
+  for (Integrator method : {Integrator::euler, Integrator::rk4}) {
+    std::vector<double> alone = together, both = together;
+    for (int k = 0; k < 5; ++k) {
+      integrate_agents(method, workspace.evaluator(0), k * 0.01, 0.01, agents, both, commands, workspace);
+      for (std::size_t a = 0; a < agents; ++a)
+        integrate_step(method, workspace.evaluator(0), k * 0.01, 0.01, {alone.data() + 3 * a, 3}, {commands.data() + 2 * a, 2}, workspace);
+    }
+    EXPECT_EQ(std::memcmp(alone.data(), both.data(), alone.size() * sizeof(double)), 0);
+  }
 }

@@ -120,10 +120,11 @@ private:
     detail::ByteSink sink{buffer};
     std::ostream stream{&sink};
   };
+  // What send() reads first, together: with thousands of agents each line is a cache miss.
   MessagePort* port_;
-  std::string topic_;
   std::uint32_t id_ = 0;
   std::unique_ptr<Encoder> encoder_ = std::make_unique<Encoder>();
+  std::string topic_;
 };
 
 template <class T>
@@ -168,11 +169,13 @@ private:
     detail::ByteSource source;
     std::istream stream{&source};
   };
+  // What receive() reads at every step, together: with thousands of agents each line is a
+  // cache miss.
   MessagePort* port_;
-  std::string topic_;
   std::uint32_t id_ = 0;
   std::vector<Message<T>> received_;
   std::unique_ptr<Decoder> decoder_ = std::make_unique<Decoder>();
+  std::string topic_;
 };
 
 // A sender and a receiver on the same topic: what an agent usually wants.

@@ -54,14 +54,16 @@ struct BeaconMessage {
 };
 
 struct BeaconParameters {
+  double v = 0, w = 0;  // first: the only ones read at every step
   double period = 0.1;
   double offset = 0.0;
   std::string topic = "beacon";
   std::size_t payload = 0;
-  double v = 0, w = 0;
 };
 
-class Beacon : public ascari::ControlLaw {
+// Aligned to a cache line, its fields read at every step first: with 10,000 agents each line
+// of an agent's objects is a cache miss at each step, and these fit in two.
+class alignas(64) Beacon : public ascari::ControlLaw {
 public:
   static ascari::PluginDescription describe() {
     const BeaconParameters d;
@@ -154,10 +156,10 @@ public:
   void destroy() override {}
 
 private:
-  static std::optional<std::size_t> find(const std::vector<std::string>& names, const char* name) {
+  static std::optional<std::uint32_t> find(const std::vector<std::string>& names, const char* name) {
     const auto it = std::find(names.begin(), names.end(), name);
     if (it == names.end()) return std::nullopt;
-    return static_cast<std::size_t>(it - names.begin());
+    return static_cast<std::uint32_t>(it - names.begin());
   }
   static double nan() { return std::numeric_limits<double>::quiet_NaN(); }
 
@@ -171,15 +173,17 @@ private:
     return next_counter_.insert(it, {sender, 0})->second;
   }
 
-  BeaconParameters parameters_;
-  ascari::AgentSetup* agent_ = nullptr;
-  std::optional<std::size_t> x_, y_, theta_, v_, w_;
-  std::optional<std::size_t> sent_out_, heard_out_, heard_from_out_, gaps_out_;
   std::unique_ptr<ascari::Transceiver<BeaconMessage>> channel_;
-  BeaconMessage message_;
   ascari::Periodic broadcast_;
+  std::optional<std::uint32_t> v_, w_;
+  std::optional<std::uint32_t> sent_out_, heard_out_, heard_from_out_, gaps_out_;
   std::uint64_t sent_ = 0, heard_ = 0, gaps_ = 0;
+  BeaconParameters parameters_;
+  // Read only when messages come or go.
   std::vector<std::pair<std::uint32_t, std::uint64_t>> next_counter_;  // (sender id, counter expected next), by id
+  std::optional<std::uint32_t> x_, y_, theta_;
+  ascari::AgentSetup* agent_ = nullptr;
+  BeaconMessage message_;
 };
 
 }  // namespace
