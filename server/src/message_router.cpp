@@ -69,7 +69,7 @@ void MessageRouter::update_filters(Chain& chain, const StateDatabase& database) 
     if (k == 0) {
       chain.tables[0].reset(views_.size());
     } else {
-      chain.tables[k].assign(chain.tables[k - 1]);
+      chain.tables[k].start_from(chain.tables[k - 1]);
     }
     running_.second = k;
     chain.stages.stage(k).updateFilter(states, chain.tables[k]);

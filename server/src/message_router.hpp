@@ -152,7 +152,7 @@ private:
   // One COMMUNICATION chain with what the router keeps for it.
   struct Chain {
     ChannelChain stages;
-    std::vector<FilterTable> tables;  // cumulative: what stages 0..k let through
+    std::vector<FilterTable> tables;  // cumulative: what stages 0..k let through; each reads the rows its stage left from the one before
     std::vector<AgentId> senders;     // the step's, on this chain's topics
     std::size_t first_stage;          // where its stages are in MessageStats::stages
   };

@@ -203,6 +203,45 @@ TEST(Channels, EachBundledChannelDescribesItselfWithItsParameters) {
   EXPECT_EQ(range.parameters[0].default_value, "sender");
 }
 
+// The router's tables, one per stage, each starting from the previous one without a copy: a
+// row reads through until a stage restricts it, and restricting it leaves the earlier table as
+// it was.
+TEST(Channels, AFilterTableStartedFromAnotherReadsItsRowsUntilItRestrictsThem) {
+  FilterTable first, second, third;
+  first.reset(6);
+  first.restrict_to(0, std::vector<AgentId>{1, 2, 3, 4});
+  first.restrict_to(1, std::vector<AgentId>{0, 2});
+  second.start_from(first);
+  second.restrict_to(0, std::vector<AgentId>{2, 3, 5});  // intersected with first's row
+  second.keep_if(1, [](AgentId a) { return a != 0; });
+  second.keep_if(2, [](AgentId) { return false; });  // reaches everyone: nothing to keep from
+  second.restrict_to(3, std::vector<AgentId>{4});
+  third.start_from(second);
+  third.restrict_to(3, std::vector<AgentId>{1, 4});
+  using L = std::vector<AgentId>;
+  const auto row = [](const FilterTable& t, AgentId s) { return L(t.receivers(s).begin(), t.receivers(s).end()); };
+  EXPECT_EQ(row(first, 0), (L{1, 2, 3, 4})) << "the earlier table is left as it was";
+  EXPECT_EQ(row(first, 1), (L{0, 2}));
+  EXPECT_TRUE(first.hears_everyone(3));
+  EXPECT_EQ(row(third, 0), (L{2, 3}));
+  EXPECT_EQ(row(third, 1), (L{2}));
+  EXPECT_TRUE(third.hears_everyone(2));
+  EXPECT_EQ(row(third, 3), (L{4}));
+  EXPECT_TRUE(third.allows(4, 5) && third.allows(0, 3) && !third.allows(0, 1) && !third.allows(3, 1));
+  EXPECT_EQ(third.size(), 6u);
+  // A copy by assign() reads nothing from the tables it came from.
+  FilterTable copy;
+  copy.assign(third);
+  first.reset(6);
+  second.start_from(first);
+  third.start_from(second);
+  EXPECT_TRUE(third.hears_everyone(0) && third.hears_everyone(3));
+  EXPECT_EQ(row(copy, 0), (L{2, 3}));
+  EXPECT_EQ(row(copy, 1), (L{2}));
+  EXPECT_EQ(row(copy, 3), (L{4}));
+  EXPECT_TRUE(copy.hears_everyone(2) && copy.hears_everyone(5));
+}
+
 TEST(Channels, IdealLetsEverythingThrough) {
   World w(5);
   for (std::size_t i = 0; i < 5; ++i) w.place(i, 100.0 * static_cast<double>(i), 0, 1);
@@ -299,6 +338,49 @@ TEST(Range, MatchesBruteForceOnRandomWorlds) {
       table.reset(n);
       range->updateFilter(w.snapshot(1), table);
       expect_matches_brute_force(w, table, area);
+    }
+  }
+}
+
+// The grid is kept from one update to the next and only the agents that changed cell move in
+// it: every kind of change, a few at a time (the incremental path) and many at once (a new
+// layout), against the brute force after each update of the same instance.
+TEST(Range, FollowsAgentsThatMoveAcrossCellsLoseOrGainTheirPlaceOrLeaveTheBox) {
+  const std::size_t n = 300;
+  const double side = 60;
+  // One finite radius but for a few 0s, so that the cell size stays while agents come and go.
+  const double radii[] = {5.0, 5.0, 5.0, 5.0, 0.0, inf};
+  std::mt19937_64 random(11);
+  std::uniform_real_distribution<double> coordinate(0.0, side), unit(0.0, 1.0);
+  std::normal_distribution<double> drift(0.0, 0.05), hop(0.0, 8.0);
+  World w(n);
+  for (std::size_t i = 0; i < n; ++i)
+    w.place(i, i % 25 == 0 ? nan : coordinate(random), coordinate(random), radii[random() % std::size(radii)]);
+  std::vector<PluginObject<FilterModule>> ranges;
+  for (const char* area : areas) ranges.push_back(stage("range", {{"area", area}}, 1, n));
+  const auto pick = [&] { return static_cast<std::size_t>(random() % n); };
+  for (std::uint64_t step = 0; step < 40; ++step) {
+    SCOPED_TRACE("step " + std::to_string(step));
+    for (std::size_t i = 0; i < n; ++i)
+      if (placed(w.views[i])) w.place(i, w.views[i].x + drift(random), w.views[i].y + drift(random), w.views[i].radius);
+    for (int k = 0; k < 3; ++k) {  // into another cell, maybe a row or two away
+      const std::size_t i = pick();
+      if (placed(w.views[i])) w.place(i, w.views[i].x + hop(random), w.views[i].y + hop(random), w.views[i].radius);
+    }
+    const std::size_t lost = pick(), found = pick(), away = pick();
+    w.place(lost, step % 2 ? nan : w.views[lost].x, step % 2 ? w.views[lost].y : inf, w.views[lost].radius);
+    if (!placed(w.views[found])) w.place(found, coordinate(random), coordinate(random), w.views[found].radius);
+    if (step % 5 == 0) w.place(away, side * (unit(random) < 0.5 ? -3 : 4), coordinate(random), w.views[away].radius);
+    if (step == 20)  // a crowd leaves the box at once, then comes back
+      for (std::size_t i = 0; i < n / 3; ++i) w.place(i, w.views[i].x + 2 * side, w.views[i].y - side, w.views[i].radius);
+    if (step == 21)
+      for (std::size_t i = 0; i < n / 3; ++i) w.place(i, w.views[i].x - 2 * side, w.views[i].y + side, w.views[i].radius);
+    for (std::size_t k = 0; k < std::size(areas); ++k) {
+      SCOPED_TRACE(areas[k]);
+      FilterTable table;
+      table.reset(n);
+      ranges[k]->updateFilter(w.snapshot(step), table);
+      expect_matches_brute_force(w, table, areas[k]);
     }
   }
 }

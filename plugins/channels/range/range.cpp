@@ -28,10 +28,11 @@
 //   - plugin: range
 //     area: both
 //
-// Cost. updateFilter() sorts the placed agents into a uniform grid over their bounding box
-// (a counting sort, O(N + cells), rebuilt at each update into buffers it keeps: no allocation
-// once warm, and no per-agent rebuild when agents move) whose cell is the median radius, kept
-// large enough that the grid has O(N) cells. Each circle then scans only the cells it
+// Cost. updateFilter() keeps the placed agents in a uniform grid over their bounding box whose
+// cell is the median radius, kept large enough that the grid has O(N) cells: each update
+// writes the agents' positions in place and moves only those that changed cell, and lays the
+// grid out again (a counting sort, O(N + cells)) only when that would be cheaper or the grid
+// no longer fits the agents (no allocation once warm). Each circle then scans only the cells it
 // overlaps, senders taken in grid order so that the scans stay in cache. With N agents at
 // constant density the update is O(N), not O(N^2): 10,000 agents with circle(10) in
 // 1 km x 1 km (about 3 neighbours each) take about 1 ms per update on a 2-core VM, against
@@ -73,9 +74,17 @@ inline bool within(double ax, double ay, double bx, double by, double r) {
   return dx * dx + dy * dy <= r * r;
 }
 
-// A uniform grid over the placed agents, rebuilt by counting sort: the agents of a cell are
-// contiguous in `entries_`, in ascending id order, with their positions and radii, so that a
-// scan reads memory in order instead of visiting every agent's view.
+// Finite x and y: the agent has a place in the grid.
+inline bool placeable(const ascari::AgentView& v) { return std::isfinite(v.x) && std::isfinite(v.y); }
+
+// A uniform grid over the placed agents, kept from one update to the next: the agents of a
+// cell are contiguous in `entries_`, with their positions and radii, so that a scan reads
+// memory in order instead of visiting every agent's view. Agents move a little between
+// updates and rarely change cell, so an update writes every agent's position in place and
+// moves only those whose cell changed; it lays the grid out again (a counting sort) only when
+// the cell size wanted changes, when the number of agents does, when too many agents have left
+// the cells it was laid out over, or when moving those that changed cell would cost more than
+// laying out everyone. Any layout gives the same agents within a circle, only the speed differs.
 class Grid {
 public:
   struct Entry {
@@ -86,65 +95,58 @@ public:
   void reserve(std::size_t agents) {
     entries_.reserve(agents);
     cell_of_.reserve(agents);
+    slot_of_.reserve(agents);
+    moves_.reserve(agents);
     start_.reserve(8 * agents + 8);
   }
 
-  // `placed` lists the agents with finite positions, ascending; `cell` > 0.
-  void build(std::span<const ascari::AgentView> agents, std::span<const AgentId> placed, double cell) {
-    nx_ = ny_ = 0;
-    if (placed.empty()) return;
-    double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
-    for (AgentId a : placed) {
-      x0 = std::min(x0, agents[a].x);
-      x1 = std::max(x1, agents[a].x);
-      y0 = std::min(y0, agents[a].y);
-      y1 = std::max(y1, agents[a].y);
+  // This update's states; at least one agent placeable. `cell` > 0 is the smallest cell size
+  // wanted (the grid may take a larger one for its box).
+  void update(std::span<const ascari::AgentView> agents, double cell) {
+    if (agents.size() != cell_of_.size() || cell != wanted_cell_) return build(agents, cell);
+    moves_.clear();
+    std::size_t outside = 0;
+    // In locals: the stores to the entries could alias the members, which would then be read
+    // again for every agent.
+    const double columns = nx_, rows = ny_, x0 = x0_, y0 = y0_;
+    const std::uint32_t parked = parking();
+    for (AgentId a = 0; a < agents.size(); ++a) {
+      const ascari::AgentView& v = agents[a];
+      Entry& e = entries_[slot_of_[a]];
+      e.x = v.x;
+      e.y = v.y;
+      e.radius = v.radius;
+      const double cx = coordinate(v.x, x0), cy = coordinate(v.y, y0);
+      std::uint32_t c = parked;
+      if (cx >= 0 && cx < columns && cy >= 0 && cy < rows) {  // the usual case; false for NaN and infinities
+        c = static_cast<std::uint32_t>(cy) * static_cast<std::uint32_t>(columns) + static_cast<std::uint32_t>(cx);
+      } else if (placeable(v)) {
+        c = cell_at(v.x, v.y);
+        ++outside;
+      }
+      if (c != cell_of_[a]) moves_.push_back({a, c});
     }
-    const double w = x1 - x0, h = y1 - y0, n = static_cast<double>(placed.size());
-    // At most about 2N cells in the box, and at most 2N + 1 along either side.
-    cell = std::max({cell, std::sqrt(w * h / (2 * n)), std::max(w, h) / (2 * n)});
-    if (!std::isfinite(cell) || !(cell > 0) || !std::isfinite(w) || !std::isfinite(h)) {
-      // All agents at one point, or coordinates so large that the box overflows: one cell.
-      cell = std::isfinite(cell) && cell > 0 ? cell : 1.0;
-      nx_ = ny_ = 1;
-    } else {
-      nx_ = static_cast<std::uint32_t>(std::min(w / cell, 2 * n)) + 1;
-      ny_ = static_cast<std::uint32_t>(std::min(h / cell, 2 * n)) + 1;
+    // Agents outside the cells crowd the border cells: about one more per border cell at most.
+    if (outside > nx_ + ny_) return build(agents, cell);
+    // Laying out costs a few times more per agent than a move per entry shifted or boundary
+    // moved (the shifts are memmoves).
+    std::size_t work = 0;
+    for (const Move& m : moves_) {
+      work += move_cost(m);
+      if (work > 4 * agents.size()) return build(agents, cell);
+      move(m);
     }
-    x0_ = x0;
-    y0_ = y0;
-    inverse_cell_ = 1.0 / cell;
-    const std::size_t cells = static_cast<std::size_t>(nx_) * ny_;
-    start_.assign(cells + 1, 0);
-    cell_of_.resize(placed.size());
-    for (std::size_t k = 0; k < placed.size(); ++k) {
-      const ascari::AgentView& v = agents[placed[k]];
-      const std::uint32_t c = index(v.y, y0_, ny_) * nx_ + index(v.x, x0_, nx_);
-      cell_of_[k] = c;
-      ++start_[c + 1];
-    }
-    for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
-    entries_.resize(placed.size());
-    // Fill from each cell's start; `placed` is ascending, so each cell's ids are too. start_[c]
-    // is advanced while filling and shifted back afterwards.
-    for (std::size_t k = 0; k < placed.size(); ++k) {
-      const ascari::AgentView& v = agents[placed[k]];
-      entries_[start_[cell_of_[k]]++] = Entry{v.x, v.y, v.radius, placed[k]};
-    }
-    for (std::size_t c = cells; c > 0; --c) start_[c] = start_[c - 1];
-    start_[0] = 0;
   }
 
   // The placed agents, cell by cell (neighbours in space are mostly neighbours here).
-  std::span<const Entry> entries() const { return entries_; }
+  std::span<const Entry> entries() const { return std::span<const Entry>(entries_).first(start_[parking()]); }
 
   // Writes to `out` (room for every placed agent) the ids of the placed agents within r of
   // (x, y) (r finite, >= 0) and, with OwnRadius, whose own radius reaches (x, y) too; returns
   // how many. Branch-free in the scan: the hits are unpredictable, the writes are cheap.
   template <bool OwnRadius>
   std::size_t collect(double x, double y, double r, AgentId* out) const {
-    if (nx_ == 0) return 0;
-    // A margin far above rounding, so that no agent that `within` accepts is outside the box.
+    // A margin far above rounding, so that no agent that `within` accepts is outside the cells.
     const double margin = 1e-9 * (std::abs(x) + std::abs(y) + r + 1.0);
     std::uint32_t cx0, cx1, cy0, cy1;
     if (!span(x - r - margin, x + r + margin, x0_, nx_, cx0, cx1) || !span(y - r - margin, y + r + margin, y0_, ny_, cy0, cy1)) return 0;
@@ -163,26 +165,110 @@ public:
   }
 
 private:
-  // Placing and looking up use the same monotonic map from a coordinate to a cell, so a point
-  // in [lo, hi] is in a cell between those of lo and hi.
-  std::uint32_t index(double v, double origin, std::uint32_t cells) const {
-    const double c = (v - origin) * inverse_cell_;
-    return c >= cells ? cells - 1 : static_cast<std::uint32_t>(c);
+  struct Move {
+    AgentId agent;
+    std::uint32_t to;  // its new cell
+  };
+
+  // Lays the grid out over the placed agents' bounding box, with cells of at least `cell`.
+  void build(std::span<const ascari::AgentView> agents, double cell) {
+    wanted_cell_ = cell;
+    double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+    std::size_t placed = 0;
+    for (const ascari::AgentView& v : agents) {
+      if (!placeable(v)) continue;
+      ++placed;
+      x0 = std::min(x0, v.x);
+      x1 = std::max(x1, v.x);
+      y0 = std::min(y0, v.y);
+      y1 = std::max(y1, v.y);
+    }
+    const double w = x1 - x0, h = y1 - y0, n = static_cast<double>(placed);
+    // At most about 2N cells in the box, and at most 2N + 1 along either side.
+    cell = std::max({cell, std::sqrt(w * h / (2 * n)), std::max(w, h) / (2 * n)});
+    if (!std::isfinite(cell) || !(cell > 0) || !std::isfinite(w) || !std::isfinite(h)) {
+      // All agents at one point, or coordinates so large that the box overflows: one cell.
+      cell = std::isfinite(cell) && cell > 0 ? cell : 1.0;
+      nx_ = ny_ = 1;
+    } else {
+      nx_ = static_cast<std::uint32_t>(std::min(w / cell, 2 * n)) + 1;
+      ny_ = static_cast<std::uint32_t>(std::min(h / cell, 2 * n)) + 1;
+    }
+    x0_ = x0;
+    y0_ = y0;
+    inverse_cell_ = 1.0 / cell;
+    // Counting sort in ascending id order, the unplaced agents into the parking cell after the
+    // last (never scanned); start_[c] is advanced while filling and shifted back afterwards.
+    start_.assign(parking() + 2, 0);
+    cell_of_.resize(agents.size());
+    slot_of_.resize(agents.size());
+    entries_.resize(agents.size());
+    for (AgentId a = 0; a < agents.size(); ++a) {
+      const ascari::AgentView& v = agents[a];
+      cell_of_[a] = placeable(v) ? cell_at(v.x, v.y) : parking();
+      ++start_[cell_of_[a] + 1];
+    }
+    for (std::size_t c = 0; c <= parking(); ++c) start_[c + 1] += start_[c];
+    for (AgentId a = 0; a < agents.size(); ++a) {
+      const ascari::AgentView& v = agents[a];
+      slot_of_[a] = start_[cell_of_[a]]++;
+      entries_[slot_of_[a]] = Entry{v.x, v.y, v.radius, a};
+    }
+    for (std::size_t c = parking() + 1; c > 0; --c) start_[c] = start_[c - 1];
+    start_[0] = 0;
   }
-  // The cells [c0, c1] that [lo, hi] overlaps; false when none.
+
+  // Where the entry of m.agent goes: the first slot of its new cell when it moves towards the
+  // end, the slot after the new cell's last when it moves towards the start.
+  std::uint32_t destination(const Move& m) const { return m.to > cell_of_[m.agent] ? start_[m.to] - 1 : start_[m.to + 1]; }
+  std::size_t move_cost(const Move& m) const {
+    const std::uint32_t from = cell_of_[m.agent], p = slot_of_[m.agent], q = destination(m);
+    return (p > q ? p - q : q - p) + (from > m.to ? from - m.to : m.to - from);
+  }
+  // Moves one entry to its new cell: the entries between shift by one slot towards where it
+  // was, and the cells between move their boundary by one.
+  void move(const Move& m) {
+    const std::uint32_t from = cell_of_[m.agent], p = slot_of_[m.agent], q = destination(m);
+    const auto slot = [this](std::uint32_t k) { return entries_.begin() + k; };
+    if (m.to > from) {
+      std::rotate(slot(p), slot(p + 1), slot(q + 1));
+      for (std::uint32_t c = from + 1; c <= m.to; ++c) --start_[c];
+    } else {
+      std::rotate(slot(q), slot(p), slot(p + 1));
+      for (std::uint32_t c = m.to + 1; c <= from; ++c) ++start_[c];
+    }
+    cell_of_[m.agent] = m.to;
+    for (std::uint32_t k = std::min(p, q); k <= std::max(p, q); ++k) slot_of_[entries_[k].id] = k;
+  }
+
+  // The cell after the last, holding the agents without a place.
+  std::uint32_t parking() const { return nx_ * ny_; }
+  std::uint32_t cell_at(double x, double y) const {
+    return index(coordinate(y, y0_), ny_) * nx_ + index(coordinate(x, x0_), nx_);
+  }
+  // Placing and looking up use the same monotonic map from a coordinate to a cell, so a point
+  // in [lo, hi] is in a cell between those of lo and hi; agents that left the cells since they
+  // were laid out are in the border cells.
+  double coordinate(double v, double origin) const { return (v - origin) * inverse_cell_; }
+  static std::uint32_t index(double c, std::uint32_t cells) { return c >= cells ? cells - 1 : c > 0 ? static_cast<std::uint32_t>(c) : 0; }
+  // The cells [c0, c1] that [lo, hi] overlaps, the border cells included for what lies beyond
+  // them; false when the bounds are NaN.
   bool span(double lo, double hi, double origin, std::uint32_t cells, std::uint32_t& c0, std::uint32_t& c1) const {
-    const double a = std::floor((lo - origin) * inverse_cell_), b = std::floor((hi - origin) * inverse_cell_);
-    if (!(b >= 0) || !(a < cells)) return false;  // also false for NaN
-    c0 = a <= 0 ? 0 : static_cast<std::uint32_t>(a);
-    c1 = b >= cells - 1 ? cells - 1 : static_cast<std::uint32_t>(b);
+    const double a = std::floor(coordinate(lo, origin)), b = std::floor(coordinate(hi, origin));
+    if (!(a <= b)) return false;
+    c0 = index(a, cells);
+    c1 = index(b, cells);
     return true;
   }
 
-  double x0_ = 0, y0_ = 0, inverse_cell_ = 1;
+  double wanted_cell_ = 0;  // the `cell` the layout was made for
+  double x0_ = 0, y0_ = 0, inverse_cell_ = 1;  // the corner of the cells and their inverse size
   std::uint32_t nx_ = 0, ny_ = 0;
-  std::vector<std::uint32_t> start_;    // per row-major cell, where its agents begin in entries_; one extra at the end
-  std::vector<Entry> entries_;          // placed agents, by cell
-  std::vector<std::uint32_t> cell_of_;  // per entry of `placed`
+  std::vector<std::uint32_t> start_;    // per row-major cell and the parking cell, where its agents begin in entries_; one extra at the end
+  std::vector<Entry> entries_;          // every agent, by cell
+  std::vector<std::uint32_t> cell_of_;  // per agent
+  std::vector<std::uint32_t> slot_of_;  // per agent: its index in entries_
+  std::vector<Move> moves_;             // an update's agents that changed cell
 };
 
 class Range : public ascari::FilterModule {
@@ -224,7 +310,7 @@ public:
     if (placed_.empty()) return;  // nobody can be placed: nobody is restricted
     if (unbounded_.size() == placed_.size()) return;  // no finite circle: nobody is restricted
     const double cell = cell_size(agents);
-    grid_.build(agents, placed_, cell);
+    grid_.update(agents, cell);
     const Area area = parameters_.area;
     const bool inverted = area == Area::receiver || area == Area::either || (area == Area::both && !unbounded_.empty());
     if (inverted) invert(n);
@@ -292,7 +378,7 @@ private:
     unbounded_.clear();
     for (AgentId a = 0; a < agents.size(); ++a) {
       const ascari::AgentView& v = agents[a];
-      if (std::isfinite(v.x) && std::isfinite(v.y)) {
+      if (placeable(v)) {
         placed_.push_back(a);
         if (!std::isfinite(v.radius)) unbounded_.push_back(a);
       } else {

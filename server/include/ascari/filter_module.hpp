@@ -56,70 +56,109 @@ struct AgentStates {
 
 // Who may hear whom this step, per sender: everyone (the default) or a sorted list. A stage
 // gets the table as the stages before it left it and may only take receivers away.
+//
+// The router gives each stage its own table, which starts from the previous stage's without
+// copying it (start_from): a row is read from the tables before until this one restricts it,
+// so a stage that restricts nobody (one that decides in forward()) costs nothing here.
 class FilterTable {
 public:
+  FilterTable() = default;
+  // A copy is assign(): it does not depend on the tables `other` reads from.
+  FilterTable(const FilterTable& other) { assign(other); }
+  FilterTable& operator=(const FilterTable& other) {
+    if (this != &other) assign(other);
+    return *this;
+  }
+  FilterTable(FilterTable&&) = default;
+  FilterTable& operator=(FilterTable&&) = default;
+
   // Everyone hears everyone. Only the rows restricted since the last reset are touched: a
   // step's senders are a small part of a large world.
   void reset(std::size_t agents) {
-    if (agents != everyone_.size()) {
-      everyone_.assign(agents, 1);
+    before_ = nullptr;
+    if (agents != restricted_.size()) {
+      restricted_.assign(agents, 0);
       receivers_.resize(agents);
       for (auto& r : receivers_) r.clear();
-      restricted_.clear();
+      touched_.clear();
       return;
     }
-    for (AgentId s : restricted_) {
-      everyone_[s] = 1;
+    for (AgentId s : touched_) {
+      restricted_[s] = 0;
       receivers_[s].clear();
     }
-    restricted_.clear();
+    touched_.clear();
   }
-  // Becomes a copy of `other`, touching only the rows either has restricted.
+  // Becomes what `before` lets through, reading its rows (and those it reads) until this table
+  // restricts them: they must stay as they are while this table is used.
+  void start_from(const FilterTable& before) {
+    reset(before.size());
+    before_ = &before;
+  }
+  // Becomes a copy of `other` that reads nothing from other tables, touching only the rows
+  // either has restricted.
   void assign(const FilterTable& other) {
     reset(other.size());
-    for (AgentId s : other.restricted_) {
-      everyone_[s] = 0;
-      receivers_[s] = other.receivers_[s];
-      restricted_.push_back(s);
-    }
+    for (const FilterTable* t = &other; t; t = t->before_)
+      for (AgentId s : t->touched_)
+        if (!restricted_[s]) own(s, t->receivers_[s]);  // the latest table's row is the row
   }
-  std::size_t size() const { return everyone_.size(); }
-  bool hears_everyone(AgentId sender) const { return everyone_[sender] != 0; }
+  std::size_t size() const { return restricted_.size(); }
+  bool hears_everyone(AgentId sender) const { return holder(sender) == nullptr; }
   // The receivers of a sender that does not reach everyone, sorted.
-  std::span<const AgentId> receivers(AgentId sender) const { return receivers_[sender]; }
+  std::span<const AgentId> receivers(AgentId sender) const {
+    const FilterTable* t = holder(sender);
+    return t ? std::span<const AgentId>(t->receivers_[sender]) : std::span<const AgentId>();
+  }
   bool allows(AgentId sender, AgentId receiver) const {
-    if (everyone_[sender]) return true;
-    const std::vector<AgentId>& r = receivers_[sender];
+    const FilterTable* t = holder(sender);
+    if (!t) return true;
+    const std::vector<AgentId>& r = t->receivers_[sender];
     return std::binary_search(r.begin(), r.end(), receiver);
   }
   // Restricts a sender to these receivers (intersected with what it had); `sorted` ascending.
   void restrict_to(AgentId sender, std::span<const AgentId> sorted) {
-    std::vector<AgentId>& r = receivers_[sender];
-    if (everyone_[sender]) {
-      r.assign(sorted.begin(), sorted.end());
-      everyone_[sender] = 0;
-      restricted_.push_back(sender);
+    if (hears_everyone(sender)) {
+      own(sender, sorted);
       return;
     }
-    std::size_t kept = 0;
-    for (AgentId a : r)
-      if (std::binary_search(sorted.begin(), sorted.end(), a)) r[kept++] = a;
-    r.resize(kept);
+    keep_if(sender, [sorted](AgentId a) { return std::binary_search(sorted.begin(), sorted.end(), a); });
   }
   // Keeps the receivers for which keep(receiver) is true; needs the sender restricted first.
   template <class Keep>
   void keep_if(AgentId sender, Keep&& keep) {
     std::vector<AgentId>& r = receivers_[sender];
-    std::size_t kept = 0;
-    for (AgentId a : r)
-      if (keep(a)) r[kept++] = a;
-    r.resize(kept);
+    if (restricted_[sender]) {
+      std::size_t kept = 0;
+      for (AgentId a : r)
+        if (keep(a)) r[kept++] = a;
+      r.resize(kept);
+      return;
+    }
+    const FilterTable* t = holder(sender);
+    if (!t) return;  // not restricted: nothing to keep from
+    own(sender, {});
+    for (AgentId a : t->receivers_[sender])
+      if (keep(a)) r.push_back(a);
   }
 
 private:
-  std::vector<std::uint8_t> everyone_;
+  // The table whose row of `sender` counts: this one or one before; null when it reaches everyone.
+  const FilterTable* holder(AgentId sender) const {
+    const FilterTable* t = this;
+    while (t && !t->restricted_[sender]) t = t->before_;
+    return t;
+  }
+  void own(AgentId sender, std::span<const AgentId> receivers) {
+    receivers_[sender].assign(receivers.begin(), receivers.end());
+    restricted_[sender] = 1;
+    touched_.push_back(sender);
+  }
+
+  std::vector<std::uint8_t> restricted_;  // per sender: 1 when this table holds its row
   std::vector<std::vector<AgentId>> receivers_;
-  std::vector<AgentId> restricted_;  // the senders whose everyone_ is 0
+  std::vector<AgentId> touched_;  // the senders whose restricted_ is 1
+  const FilterTable* before_ = nullptr;  // where the other rows are read; null: they reach everyone
 };
 
 // One message passing through the chain.
