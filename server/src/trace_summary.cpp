@@ -37,12 +37,14 @@ std::string summarise_trace(std::istream& in, const std::string& file, const Tra
     if (line.empty()) continue;
     const std::vector<std::string> f = csv_fields(line);
     if (f.size() != fields) throw std::runtime_error(fmt::format("{}:{}: expected {} fields, got {}", file, number, fields, f.size()));
-    double time = 0;
-    try {
-      time = std::stod(f[0]);
-    } catch (const std::exception&) {
-      throw std::runtime_error(fmt::format("{}:{}: time '{}' is not a number", file, number, f[0]));
-    }
+    const auto number_in = [&](std::size_t field, const char* what) {
+      try {
+        return std::stod(f[field]);
+      } catch (const std::exception&) {
+        throw std::runtime_error(fmt::format("{}:{}: {} '{}' is not a number", file, number, what, f[field]));
+      }
+    };
+    const double time = number_in(0, "time");
     Counts& bin = bins[static_cast<long long>(std::floor(time / options.bin))];
     const std::string& event = f[2];
     if (event == "sent") {
@@ -56,13 +58,7 @@ std::string summarise_trace(std::istream& in, const std::string& file, const Tra
       (delivered ? link.delivered : link.dropped) += 1;
       if (!delivered) ++stages[f[10]][f[11]];
       if (!f[12].empty()) {
-        double d = 0;
-        try {
-          d = std::stod(f[12]);
-        } catch (const std::exception&) {
-          throw std::runtime_error(fmt::format("{}:{}: distance '{}' is not a number", file, number, f[12]));
-        }
-        Counts& at = distances[static_cast<long long>(std::floor(d / options.distance_bin))];
+        Counts& at = distances[static_cast<long long>(std::floor(number_in(12, "distance") / options.distance_bin))];
         (delivered ? at.delivered : at.dropped) += 1;
       }
     } else {

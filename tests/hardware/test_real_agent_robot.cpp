@@ -14,10 +14,10 @@
 using namespace ascari;
 using namespace ascari::test;
 
-TEST(RealAgentOnItsRobot, GoToGoalDrivesTheFirmwareAndReadsItsOdometry) {
-  RobotBench robot("real_agent");
-  const std::string config = temp_path("real.yaml"), record = temp_path("real.csv");
-  std::ofstream(config) << R"(
+namespace {
+// One real agent r1 driving from (1, 2) to (3, 2) with go_to_goal, on the ROBOT given.
+std::string real_world(const std::string& robot) {
+  return R"(
 WORLD:
   TIME_STEP: 0.01
   CONTROL_PERIOD: 0.05
@@ -32,9 +32,16 @@ WORLD:
     BEHAVIOR: unicycle
     CONTROLLER: go_to_goal
     INITIAL: {x: 1, y: 2, theta: 0}
-    ROBOT: {serial: )" << robot.port() << R"(, max_linear_speed: 0.3, frame_timeout: 2}
+    ROBOT: )" + robot + R"(
     goal: [3, 2]
 )";
+}
+}  // namespace
+
+TEST(RealAgentOnItsRobot, GoToGoalDrivesTheFirmwareAndReadsItsOdometry) {
+  RobotBench robot("real_agent");
+  const std::string config = temp_path("real.yaml"), record = temp_path("real.csv");
+  std::ofstream(config) << real_world("{serial: " + robot.port() + ", max_linear_speed: 0.3, frame_timeout: 2}");
   // The firmware runs in simavr at real time at best, and falls behind on a busy machine: the
   // agent runs until the robot has driven 0.45 m (or a deadline far beyond the 1.5 s it takes
   // at 0.3 m/s), not for a fixed time in which a slowed robot would get less far.
@@ -94,30 +101,14 @@ WORLD:
 TEST(RealAgentOnItsRobot, RobotKeysAreCheckedAtTheirPlace) {
   const auto error_of = [](const std::string& robot) {
     const std::string config = temp_path("robot_keys.yaml");
-    std::ofstream(config) << R"(
-WORLD:
-  TIME_STEP: 0.01
-  BEHAVIORS:
-  - name: unicycle
-    states: [x, y, theta]
-    control_commands: [v, w]
-    DYNAMIC_MAP: {x: 'v*cos(theta)', y: 'v*sin(theta)', theta: 'w'}
-  AGENTS:
-  - agent: r1
-    SIMULATED: 0
-    BEHAVIOR: unicycle
-    CONTROLLER: go_to_goal
-    INITIAL: {x: 0, y: 0, theta: 0}
-    ROBOT: )" + robot + R"(
-    goal: [1, 0]
-)";
+    std::ofstream(config) << real_world(robot);
     Process agent({std::string(ASCARI_BIN_DIR) + "/ascari-agent", config, "--agent", "r1"});
     const ProcessResult r = agent.wait(std::chrono::seconds(10));
     EXPECT_NE(r.exit_code, 0);
     return r.err;
   };
   const std::string misspelt = error_of("{serial: /dev/null, frame_timeuot: 2}");
-  EXPECT_NE(misspelt.find("robot_keys.yaml:15:47: ROBOT of agent 'r1'"), std::string::npos) << misspelt;
+  EXPECT_NE(misspelt.find("robot_keys.yaml:16:47: ROBOT of agent 'r1'"), std::string::npos) << misspelt;
   EXPECT_NE(misspelt.find("unknown key 'frame_timeuot' (known: serial, baud, frame_timeout, "), std::string::npos) << misspelt;
   const std::string negative = error_of("{serial: /dev/null, frame_timeout: -1}");
   EXPECT_NE(negative.find("frame_timeout must be positive"), std::string::npos) << negative;
