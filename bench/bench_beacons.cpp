@@ -29,6 +29,7 @@
 // over 3 s (at most 5 minutes), as bench_processes.sh does.
 #include "engine.hpp"
 #include "measure.hpp"
+#include "scenario.hpp"
 
 #include <fmt/format.h>
 
@@ -101,33 +102,17 @@ const std::string range_drop_delay = R"(  - plugin: range
     mean: 0.05
 )";
 
-// Issue 5: range, then line_of_sight over `walls` walls at random in the square (centre and
-// direction uniform, length side / 20, from a fixed seed: splitmix64, not <random>, so that
-// the layout does not depend on the standard library), then a lossy radio.
+// Issue 5: range, then line_of_sight over `walls` random walls in the square
+// (ascari::bench::random_walls), then a lossy radio.
 std::string range_los_radio(std::size_t walls, double side) {
-  std::string text = R"(  - plugin: range
+  return R"(  - plugin: range
   - plugin: line_of_sight
   - plugin: radio
     exponent: 3.5
     shadowing: 6
     noise_floor: -80
     sensitivity: -85
-  OBSTACLES:
-)";
-  std::uint64_t state = 0x5eed0000 + walls;
-  auto uniform = [&] {
-    std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
-  };
-  const double half = side / 40;
-  for (std::size_t k = 0; k < walls; ++k) {
-    const double cx = side * uniform(), cy = side * uniform(), a = 2 * std::numbers::pi * uniform();
-    const double dx = half * std::cos(a), dy = half * std::sin(a);
-    text += fmt::format("  - {{wall: [[{:.3f}, {:.3f}], [{:.3f}, {:.3f}]]}}\n", cx - dx, cy - dy, cx + dx, cy + dy);
-  }
-  return text;
+)" + bench::random_walls(walls, side);
 }
 
 struct Rate {

@@ -35,6 +35,7 @@
 #include "engine.hpp"
 #include "measure.hpp"
 #include "message_router.hpp"
+#include "scenario.hpp"
 #include "state_database.hpp"
 
 #include <fmt/format.h>
@@ -86,27 +87,6 @@ WORLD:
     INITIAL: {{x: 'rand(0, SIDE)', y: 'rand(0, SIDE)', theta: 'rand(-pi, pi)'}}
 )",
                      agents, side, behaviors);
-}
-
-// `count` walls in the square: centre uniform, direction uniform, length side / 20; the same
-// for a given (count, side). As OBSTACLES text, indented for WORLD.
-std::string walls(std::size_t count, double side) {
-  std::uint64_t state = 0x5eed0000 + count;
-  auto uniform = [&] {  // splitmix64, so that the layout does not depend on the standard library
-    std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
-  };
-  if (count == 0) return "";
-  std::string text = "  OBSTACLES:\n";
-  const double half = side / 40;
-  for (std::size_t k = 0; k < count; ++k) {
-    const double cx = side * uniform(), cy = side * uniform(), a = 2 * std::numbers::pi * uniform();
-    const double dx = half * std::cos(a), dy = half * std::sin(a);
-    text += fmt::format("  - {{wall: [[{:.3f}, {:.3f}], [{:.3f}, {:.3f}]]}}\n", cx - dx, cy - dy, cx + dx, cy + dy);
-  }
-  return text;
 }
 
 // The stages measured, as COMMUNICATION items (without the leading range).
@@ -173,7 +153,7 @@ struct Lane {
     // one: parsing 10,000 agents for every lane would take longer than measuring.
     const std::string text = fmt::format("\nWORLD:\n  TIME_STEP: 0.01\n  SEED: 1\n{}\n  AGENTS:\n  - agent: b\n    BEHAVIOR: unicycle\n"
                                          "    INITIAL: {{x: 0, y: 0, theta: 0}}\n  COMMUNICATION:\n{}{}",
-                                         behaviors, communication, walls(wall_count, s.side));
+                                         behaviors, communication, bench::random_walls(wall_count, s.side));
     const WorldConfig small = parse_world(text, "channels.yaml", {});
     world = std::make_unique<WorldConfig>(s.world);
     world->communication = small.communication;
