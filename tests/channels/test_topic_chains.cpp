@@ -37,8 +37,9 @@ WORLD:
 
 struct Trial {
   MessageStats stats;
-  std::vector<MessageEvent> events;  // topics and reasons point into the engine: read only names copied below
-  std::vector<std::string> topics;   // of each event
+  // An event's topic and reason point into the engine, gone after run(): they are copied.
+  std::vector<MessageEvent> events;
+  std::vector<std::string> topics, reasons;  // of each event
 };
 
 Trial run(const std::string& yaml, int steps) {
@@ -52,6 +53,7 @@ Trial run(const std::string& yaml, int steps) {
     for (const MessageEvent& e : engine.message_events()) {
       out.events.push_back(e);
       out.topics.emplace_back(e.topic);
+      out.reasons.emplace_back(e.reason);
     }
   }
   out.stats = engine.message_stats();
@@ -163,9 +165,10 @@ TEST(ParameterChanges, AScheduleSetsAnotherStagesParameterFromItsTime) {
                     150);
   std::uint64_t first_lost = ~0ull, last_lost = 0;
   std::size_t delivered_between = 0, delivered_after = 0;
-  for (const MessageEvent& e : r.events) {
+  for (std::size_t k = 0; k < r.events.size(); ++k) {
+    const MessageEvent& e = r.events[k];
     if (e.kind == MessageEvent::Kind::dropped) {
-      EXPECT_EQ(e.reason, "random loss");
+      EXPECT_EQ(r.reasons[k], "random loss");
       first_lost = std::min(first_lost, e.sent_step);
       last_lost = std::max(last_lost, e.sent_step);
     }
