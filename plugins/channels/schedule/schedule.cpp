@@ -106,13 +106,18 @@ public:
   }
 
 private:
+  // An event's `from` or `until`.
+  static double seconds(const ascari::Value::Entry& entry) {
+    if (!entry.value.is_number() || !(entry.value.as_number() >= 0)) entry.value.fail(entry.key + ": expected a time in seconds >= 0");
+    return entry.value.as_number();
+  }
+
   // {from: S, set: {STAGE: {NAME: VALUE}, ...}}: one change per stage named.
   void read_changes(const ascari::Value& item, const ascari::Value& set) {
     double from = 0;
     for (const ascari::Value::Entry& entry : item.as_map()) {
       if (entry.key == "from") {
-        if (!entry.value.is_number() || !(entry.value.as_number() >= 0)) entry.value.fail("from: expected a time in seconds >= 0");
-        from = entry.value.as_number();
+        from = seconds(entry);
       } else if (entry.key == "until") {
         entry.value.fail("until: a set holds until a later event sets the parameters again; give one such as {from: 60, set: ...}");
       } else if (entry.key != "set") {
@@ -134,8 +139,7 @@ private:
     for (const ascari::Value::Entry& entry : item.as_map()) {
       const ascari::Value& v = entry.value;
       if (entry.key == "from" || entry.key == "until") {
-        if (!v.is_number() || !(v.as_number() >= 0)) v.fail(entry.key + ": expected a time in seconds >= 0");
-        (entry.key == "from" ? e.from : e.until) = v.as_number();
+        (entry.key == "from" ? e.from : e.until) = seconds(entry);
       } else if (entry.key == "loss") {
         if (!v.is_number() || !(v.as_number() >= 0 && v.as_number() <= 1)) v.fail("loss: expected a probability between 0 and 1");
         e.loss = v.as_number();
