@@ -1,11 +1,13 @@
 // Typed transceivers over real mailboxes: round trips of many types, topic isolation,
-// 1-to-1 / 1-to-N / broadcast addressing, and refusing a message of another type.
+// 1-to-1 / 1-to-N / broadcast addressing, refusing a message of another type, the bytes on the
+// wire (cereal's binary archive), and refusing bytes that do not decode.
 #include "mailbox.hpp"
 
 #include <ascari/transceiver.hpp>
 
 #include <gtest/gtest.h>
 
+#include <cereal/archives/binary.hpp>
 #include <cereal/types/array.hpp>
 #include <cereal/types/map.hpp>
 #include <cereal/types/optional.hpp>
@@ -14,6 +16,7 @@
 #include <cereal/types/vector.hpp>
 
 #include <optional>
+#include <sstream>
 #include <tuple>
 
 using namespace ascari;
@@ -194,4 +197,53 @@ TEST_F(Transceivers, SendingToAnUnknownAgentIsAnError) {
     EXPECT_STREQ(e.what(), "topic 'n': no agent 'zed' to send to");
   }
   EXPECT_TRUE(a.mailbox_.outbox.empty());
+}
+
+// Peers built with cereal's own binary archive (docs/hardware.md's senders, other tools) read
+// and write the same bytes.
+TEST_F(Transceivers, TheBytesAreThoseOfCerealsBinaryArchive) {
+  const Plan plan{"a", {{1, 2, 3}, {4, 5, 6}}, {{"n1", {1, 2}}, {"n2", {}}}, 12.5, {1, 2, 3}, {7, "seven"}};
+  std::ostringstream cereal_bytes;
+  {
+    cereal::BinaryOutputArchive archive(cereal_bytes);
+    archive(plan);
+  }
+  Sender<Plan> out(a, "plan");
+  out.send(plan);
+  ASSERT_EQ(a.mailbox_.outbox.size(), 1u);
+  const std::vector<std::uint8_t>& sent = a.mailbox_.outbox.begin()->bytes;
+  EXPECT_EQ(std::string(sent.begin(), sent.end()), cereal_bytes.str());
+}
+
+// A message whose bytes do not decode as the receiver's type (same type name, another layout:
+// a peer built from other sources) is refused naming the topic, the sender and the type, and
+// never resizes a container to a size read from garbage.
+TEST_F(Transceivers, BytesThatDoNotDecodeAreRefusedNamingTopicSenderAndType) {
+  Sender<Plan> out(a, "plan");
+  Receiver<Plan> in(b, "plan");
+  const Plan plan{"a", {{1, 2, 3}}, {}, std::nullopt, {}, {1, "x"}};
+  auto refusal = [&](auto&& corrupt) -> std::string {
+    out.send(plan);
+    EXPECT_EQ(a.mailbox_.outbox.size(), 1u);
+    corrupt(a.mailbox_.outbox.begin()->bytes);
+    exchange({&a, &b}, 0.1);
+    try {
+      in.receive();
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "decoded";
+  };
+  const std::string prefix = "topic 'plan': the message from 'a' does not decode as ";
+  const std::string early = refusal([](std::vector<std::uint8_t>& bytes) { bytes.resize(bytes.size() - 3); });
+  EXPECT_EQ(early.rfind(prefix, 0), 0u) << early;
+  EXPECT_NE(early.find("Plan: the message ends early: "), std::string::npos) << early;
+  // The owner string's length, the first 8 bytes, made huge.
+  const std::string huge = refusal([](std::vector<std::uint8_t>& bytes) { std::fill_n(bytes.begin(), 8, 0x7f); });
+  EXPECT_EQ(huge.rfind(prefix, 0), 0u) << huge;
+  EXPECT_NE(huge.find("a container announces 9187201950435737471 elements at byte 8 with only"), std::string::npos) << huge;
+  // And the receiver goes on with the next good message.
+  out.send(plan);
+  exchange({&a, &b}, 0.2);
+  EXPECT_EQ(in.receive().at(0).data, plan);
 }

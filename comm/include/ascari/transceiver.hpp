@@ -20,10 +20,9 @@
 #pragma once
 
 #include <ascari/control_law.hpp>
-#include <ascari/detail/byte_stream.hpp>
+#include <ascari/detail/byte_archive.hpp>
 #include <ascari/message_port.hpp>
 
-#include <cereal/archives/binary.hpp>
 #include <cereal/types/array.hpp>
 #include <cereal/types/map.hpp>
 #include <cereal/types/optional.hpp>
@@ -31,9 +30,8 @@
 #include <cereal/types/utility.hpp>
 #include <cereal/types/vector.hpp>
 
-#include <istream>
-#include <memory>
-#include <ostream>
+#include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -79,8 +77,8 @@ TypeTag type_tag() {
 
 template <class T>
 constexpr void check_serializable() {
-  static_assert(cereal::traits::is_output_serializable<T, cereal::BinaryOutputArchive>::value &&
-                    cereal::traits::is_input_serializable<T, cereal::BinaryInputArchive>::value,
+  static_assert(cereal::traits::is_output_serializable<T, ByteOutputArchive>::value &&
+                    cereal::traits::is_input_serializable<T, ByteInputArchive>::value,
                 "ascari::Sender<T>/Receiver<T>: T must be serializable by cereal: give it a "
                 "`template <class Archive> void serialize(Archive& a) { a(field1, field2, ...); }` member, "
                 "and include the cereal/types/<container>.hpp header of every container it holds");
@@ -101,29 +99,21 @@ public:
   void send_to(const std::string& agent, const T& message) { send_to(std::span<const std::string>(&agent, 1), message); }
   void send_to(const std::vector<std::string>& agents, const T& message) { send_to(std::span<const std::string>(agents), message); }
   void send_to(std::span<const std::string> agents, const T& message) {
-    encoder_->buffer.clear();
+    buffer_.clear();
     {
-      // A fresh archive per message (its shared-pointer table must not span messages); the
-      // stream under it is reused.
-      cereal::BinaryOutputArchive archive(encoder_->stream);
+      // A fresh archive per message: its shared-pointer table must not span messages.
+      detail::ByteOutputArchive archive(buffer_);
       archive(message);
     }
-    port_->send(id_, agents, encoder_->buffer);
+    port_->send(id_, agents, buffer_);
   }
   const std::string& topic() const { return topic_; }
 
 private:
-  // Built once: a std::ostream costs more to make than a small message to encode. On the
-  // heap, so that the sender stays movable.
-  struct Encoder {
-    std::vector<std::uint8_t> buffer;
-    detail::ByteSink sink{buffer};
-    std::ostream stream{&sink};
-  };
   // What send() reads first, together: with thousands of agents each line is a cache miss.
   MessagePort* port_;
   std::uint32_t id_ = 0;
-  std::unique_ptr<Encoder> encoder_ = std::make_unique<Encoder>();
+  std::vector<std::uint8_t> buffer_;  // its capacity reused message after message
   std::string topic_;
 };
 
@@ -153,28 +143,25 @@ public:
       m.sent_at = in.sent_at;
       m.delivered_at = in.delivered_at;
       static_cast<Reception&>(m) = in.reception;
-      // cereal reads through the stream buffer, never touching the stream's state: no clear().
-      decoder_->source.reset(in.bytes);
-      cereal::BinaryInputArchive archive(decoder_->stream);  // fresh per message, like the sender's
-      archive(m.data);
+      detail::ByteInputArchive archive(in.bytes);  // fresh per message, like the sender's
+      try {
+        archive(m.data);
+      } catch (const cereal::Exception& e) {
+        // Same type name, different layout: a peer built from other sources.
+        throw std::runtime_error("topic '" + topic_ + "': the message from '" + m.sender + "' does not decode as " +
+                                 std::string(detail::type_name<T>()) + ": " + e.what());
+      }
     }
     return received_;
   }
   const std::string& topic() const { return topic_; }
 
 private:
-  // Built once: a std::istream costs more to make than a small message to decode. On the heap,
-  // so that the receiver stays movable.
-  struct Decoder {
-    detail::ByteSource source;
-    std::istream stream{&source};
-  };
   // What receive() reads at every step, together: with thousands of agents each line is a
   // cache miss.
   MessagePort* port_;
   std::uint32_t id_ = 0;
   std::vector<Message<T>> received_;
-  std::unique_ptr<Decoder> decoder_ = std::make_unique<Decoder>();
   std::string topic_;
 };
 
