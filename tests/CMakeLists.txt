@@ -27,7 +27,8 @@ ascari_add_test(test_core
   core/test_integration.cpp
   core/test_plugin_loader.cpp)
 ascari_add_test(test_config config/test_world_loader.cpp config/test_bad_configs.cpp)
-ascari_add_test(test_engine server/test_engine.cpp server/test_cli.cpp server/test_ground_truth.cpp server/test_world_plugins.cpp)
+ascari_add_test(test_engine server/test_engine.cpp server/test_cli.cpp server/test_ground_truth.cpp server/test_world_plugins.cpp
+  server/test_worker_pool.cpp)
 add_dependencies(test_engine ascari-trace ascari-launch ascari-agent beacon range drop)
 ascari_add_test(test_wire comm/test_wire.cpp comm/test_publication.cpp)
 ascari_add_test(test_channels channels/test_channel_models.cpp channels/test_channel_runs.cpp channels/test_topic_chains.cpp

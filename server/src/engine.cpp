@@ -126,16 +126,18 @@ void Engine::step() {
     for_all_agents([&](unsigned worker, std::size_t begin, std::size_t end) { integrate(worker, begin, end, t); });
   }
   database_.set_clock(k + 1, static_cast<double>(k + 1) * world_->time_step);
-  ground_truth_.update(database_);
-  // The paper's Figure 3: after integration, update the communication filter (from the
-  // states at k + 1, which the channels see with that time) and forward what step k sent.
-  if (control_due) {
-    for (auto& w : world_plugins_)
-      for (std::size_t i = 0; i < mailboxes_.size(); ++i)
-        for (const OutgoingMessage& m : mailboxes_[i].outbox) w->hear(m, static_cast<std::uint32_t>(i), k, t);
-    router_.route(mailboxes_, database_, k, t);
-    for (auto& w : world_plugins_) router_.publish(w->outbox(), w->sender(), k, t);
+  if (!control_due) {
+    ground_truth_.update(database_);
+    return;
   }
+  for (auto& w : world_plugins_)
+    for (std::size_t i = 0; i < mailboxes_.size(); ++i)
+      for (const OutgoingMessage& m : mailboxes_[i].outbox) w->hear(m, static_cast<std::uint32_t>(i), k, t);
+  // The paper's Figure 3: after integration, update the communication filter (from the states
+  // at k + 1, which the channels see with that time) and forward what step k sent. Both it and
+  // the ground truth only read the states and write what is their own: side by side.
+  pool_.run_side_by_side([&] { router_.route(mailboxes_, database_, k, t); }, [&] { ground_truth_.update(database_); });
+  for (auto& w : world_plugins_) router_.publish(w->outbox(), w->sender(), k, t);
 }
 
 void Engine::update_world() {

@@ -59,6 +59,19 @@ void WorkerPool::run(std::size_t count, const Task& task) {
     if (e) std::rethrow_exception(e);
 }
 
+void WorkerPool::run_side_by_side(const std::function<void()>& first, const std::function<void()>& second) {
+  if (threads_.empty()) {
+    first();
+    second();
+    return;
+  }
+  // One index per thread: the caller's chunk is index 0, the first worker's index 1.
+  run(size(), [&](unsigned worker, std::size_t, std::size_t) {
+    if (worker == 0) first();
+    if (worker == 1) second();
+  });
+}
+
 void WorkerPool::work(unsigned worker) {
   std::uint64_t seen = 0;
   for (;;) {

@@ -1,5 +1,5 @@
 // A fixed pool of threads that splits a range of agents into one contiguous chunk per thread,
-// the caller taking the first. Agents are independent within a step, so any split gives the
+// the caller taking the first, or runs two independent jobs side by side. Agents are independent within a step, so any split gives the
 // same result; threads spin briefly between steps, then sleep.
 #pragma once
 
@@ -24,6 +24,10 @@ public:
   // Runs task over [0, count) and returns when every chunk is done; rethrows the exception of
   // the lowest chunk that threw.
   void run(std::size_t count, const Task& task);
+  // Two independent jobs at once: `first` on the calling thread, `second` on another. With one
+  // thread, one after the other, and second not at all when first throws. Rethrows first's
+  // exception before second's.
+  void run_side_by_side(const std::function<void()>& first, const std::function<void()>& second);
 
 private:
   void work(unsigned worker);

@@ -517,7 +517,9 @@ TEST(ChannelRuns, TheTraceHasEveryEventAndItsSummaryAgreesWithTheStats) {
       EXPECT_GE(std::stod(f[9]), 0.01);
       EXPECT_LE(std::stod(f[12]), 6.0) << "within range: the largest radius is 6 m";
     }
-    if (f[2] == "sent") EXPECT_EQ(f[12], "");
+    if (f[2] == "sent") {
+      EXPECT_EQ(f[12], "");
+    }
     if (f[2] == "dropped") {
       ++dropped;
       EXPECT_EQ(f[10], "1:drop");

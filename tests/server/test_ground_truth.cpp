@@ -1,5 +1,6 @@
 // The ground-truth metrics on the true states: the closest approach and the collisions that
-// the sweep along x finds are those a brute-force look at every pair at every step finds.
+// the sweep along x finds are those a brute-force look at every pair at every step finds, on
+// one thread and beside the channel phase on several.
 #include "engine.hpp"
 
 #include <gtest/gtest.h>
@@ -62,10 +63,13 @@ struct BruteForce {
 
 }  // namespace
 
-TEST(GroundTruth, ClosestApproachAndCollisionsAsEveryPairAtEveryStepSays) {
+// On several threads the ground truth is updated beside the channel phase.
+class GroundTruthOnThreads : public ::testing::TestWithParam<unsigned> {};
+
+TEST_P(GroundTruthOnThreads, ClosestApproachAndCollisionsAsEveryPairAtEveryStepSays) {
   const WorldConfig world = circling(60, "  COLLISION_DISTANCE: 0.25\n");
   PluginLoader plugins({ASCARI_PLUGIN_DIR});
-  Engine engine(world, plugins, 1);
+  Engine engine(world, plugins, GetParam());
   BruteForce brute;
   StateDatabase& db = engine.database();
   for (int k = 0; k < 400; ++k) {
@@ -81,6 +85,8 @@ TEST(GroundTruth, ClosestApproachAndCollisionsAsEveryPairAtEveryStepSays) {
   EXPECT_EQ(g.min_distance_pair[0].substr(0, 2), "u_");
   EXPECT_GT(g.first_collision_time, 0);
 }
+
+INSTANTIATE_TEST_SUITE_P(Threads, GroundTruthOnThreads, ::testing::Values(1u, 3u));
 
 TEST(GroundTruth, APairStayingInContactIsOneCollision) {
   const WorldConfig world = parse_world(R"(

@@ -1,0 +1,67 @@
+// The worker pool: every agent in exactly one chunk, the lowest chunk's exception, and two jobs
+// side by side on two threads (one after the other on one).
+#include "worker_pool.hpp"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+using namespace ascari;
+
+TEST(WorkerPool, EveryIndexIsInExactlyOneChunk) {
+  for (unsigned threads : {1u, 2u, 3u}) {
+    WorkerPool pool(threads);
+    for (std::size_t count : {0u, 1u, 2u, 7u, 1000u}) {
+      std::vector<int> seen(count, 0);
+      pool.run(count, [&](unsigned, std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) ++seen[i];
+      });
+      EXPECT_EQ(seen, std::vector<int>(count, 1)) << threads << " threads, " << count << " agents";
+    }
+  }
+}
+
+TEST(WorkerPool, TheLowestChunksExceptionIsRethrown) {
+  WorkerPool pool(3);
+  try {
+    pool.run(9, [](unsigned worker, std::size_t, std::size_t) {
+      if (worker > 0) throw std::runtime_error("chunk " + std::to_string(worker));
+    });
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "chunk 1");
+  }
+}
+
+TEST(WorkerPool, SideBySideRunsBothJobsOnTwoThreads) {
+  WorkerPool pool(2);
+  std::thread::id first, second;
+  pool.run_side_by_side([&] { first = std::this_thread::get_id(); }, [&] { second = std::this_thread::get_id(); });
+  EXPECT_EQ(first, std::this_thread::get_id()) << "the first job on the calling thread";
+  EXPECT_NE(second, std::thread::id());
+  EXPECT_NE(second, first);
+
+  WorkerPool alone(1);
+  std::vector<int> order;
+  alone.run_side_by_side([&] { order.push_back(1); }, [&] { order.push_back(2); });
+  EXPECT_EQ(order, (std::vector<int>{1, 2}));
+}
+
+TEST(WorkerPool, SideBySideRethrowsTheFirstJobsExceptionFirst) {
+  for (unsigned threads : {1u, 2u, 3u}) {
+    WorkerPool pool(threads);
+    bool second_ran = false;
+    try {
+      pool.run_side_by_side([] { throw std::runtime_error("first"); }, [&] {
+        second_ran = true;
+        throw std::runtime_error("second");
+      });
+      FAIL();
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "first") << threads << " threads";
+    }
+    EXPECT_EQ(second_ran, threads > 1) << "on one thread the second job waits for the first";
+  }
+}
