@@ -209,9 +209,13 @@ TEST_F(Transceivers, TheBytesAreThoseOfCerealsBinaryArchive) {
     archive(plan);
   }
   Sender<Plan> out(a, "plan");
+  // A longer message first: the sender's buffer, reused, is then larger than the second one.
+  Plan longer = plan;
+  longer.owner.assign(500, 'x');
+  out.send(longer);
   out.send(plan);
-  ASSERT_EQ(a.mailbox_.outbox.size(), 1u);
-  const std::vector<std::uint8_t>& sent = a.mailbox_.outbox.begin()->bytes;
+  ASSERT_EQ(a.mailbox_.outbox.size(), 2u);
+  const std::vector<std::uint8_t>& sent = (a.mailbox_.outbox.begin() + 1)->bytes;
   EXPECT_EQ(std::string(sent.begin(), sent.end()), cereal_bytes.str());
 }
 

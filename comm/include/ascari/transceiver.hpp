@@ -99,13 +99,10 @@ public:
   void send_to(const std::string& agent, const T& message) { send_to(std::span<const std::string>(&agent, 1), message); }
   void send_to(const std::vector<std::string>& agents, const T& message) { send_to(std::span<const std::string>(agents), message); }
   void send_to(std::span<const std::string> agents, const T& message) {
-    buffer_.clear();
-    {
-      // A fresh archive per message: its shared-pointer table must not span messages.
-      detail::ByteOutputArchive archive(buffer_);
-      archive(message);
-    }
-    port_->send(id_, agents, buffer_);
+    // A fresh archive per message: its shared-pointer table must not span messages.
+    detail::ByteOutputArchive archive(buffer_);
+    archive(message);
+    port_->send(id_, agents, archive.written());
   }
   const std::string& topic() const { return topic_; }
 
@@ -113,7 +110,7 @@ private:
   // What send() reads first, together: with thousands of agents each line is a cache miss.
   MessagePort* port_;
   std::uint32_t id_ = 0;
-  std::vector<std::uint8_t> buffer_;  // its capacity reused message after message
+  std::vector<std::uint8_t> buffer_;  // reused message after message
   std::string topic_;
 };
 

@@ -6,6 +6,7 @@
 
 #include <cereal/cereal.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <memory>
@@ -18,18 +19,21 @@ namespace ascari::detail {
 
 class ByteOutputArchive : public cereal::OutputArchive<ByteOutputArchive, cereal::AllowEmptyClassElision> {
 public:
-  // Appends to `out`, whose capacity the caller reuses message after message.
-  explicit ByteOutputArchive(std::vector<std::uint8_t>& out) : OutputArchive(this), out_(out) {}
+  // Writes over `buffer` from its start, growing it when needed and never shrinking it, so
+  // that a buffer kept from message to message stops allocating: the message is the first
+  // written() bytes.
+  explicit ByteOutputArchive(std::vector<std::uint8_t>& buffer) : OutputArchive(this), buffer_(buffer) {}
 
   void saveBinary(const void* data, std::size_t size) {
-    // resize and memcpy rather than insert, on which GCC 12 warns falsely (-Wstringop-overflow).
-    const std::size_t at = out_.size();
-    out_.resize(at + size);
-    std::memcpy(out_.data() + at, data, size);
+    if (buffer_.size() - written_ < size) buffer_.resize(std::max(2 * buffer_.size(), written_ + size));
+    std::memcpy(buffer_.data() + written_, data, size);
+    written_ += size;
   }
+  std::span<const std::uint8_t> written() const { return std::span<const std::uint8_t>(buffer_).first(written_); }
 
 private:
-  std::vector<std::uint8_t>& out_;
+  std::vector<std::uint8_t>& buffer_;
+  std::size_t written_ = 0;
 };
 
 class ByteInputArchive : public cereal::InputArchive<ByteInputArchive, cereal::AllowEmptyClassElision> {
