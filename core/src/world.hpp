@@ -95,8 +95,10 @@ struct WorldConfig {
   std::vector<std::string> warnings;  // "file:line:column: warning: ..."
 
   // The chain whose filter observers draw as links: the default chain, or without stages in it
-  // the first topic's that has some.
+  // the first topic's that has some. Its index counts the default chain as 0 and the k-th of
+  // topic_communication as k + 1.
   const std::vector<ChannelStageConfig>& linked_chain() const;
+  std::size_t linked_chain_index() const;
   double control_period() const { return static_cast<double>(control_every) * time_step; }
   std::uint64_t steps_for(double seconds) const;
   // Union of the state names of the agents' behaviours, in order of first appearance.

@@ -907,11 +907,16 @@ private:
 
 }  // namespace
 
+std::size_t WorldConfig::linked_chain_index() const {
+  if (!communication.empty()) return 0;
+  for (std::size_t k = 0; k < topic_communication.size(); ++k)
+    if (!topic_communication[k].stages.empty()) return k + 1;
+  return 0;
+}
+
 const std::vector<ChannelStageConfig>& WorldConfig::linked_chain() const {
-  if (!communication.empty()) return communication;
-  for (const TopicChannelConfig& t : topic_communication)
-    if (!t.stages.empty()) return t.stages;
-  return communication;
+  const std::size_t c = linked_chain_index();
+  return c == 0 ? communication : topic_communication[c - 1].stages;
 }
 
 std::uint64_t WorldConfig::steps_for(double seconds) const {

@@ -18,16 +18,13 @@ constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
 MessageRouter::MessageRouter(const WorldConfig& world, const StateDatabase& database, const AgentDirectory& agents,
                              const TopicDirectory& topics, ChannelChains chains)
-    : world_(&world), agents_(&agents), topics_(&topics), views_(database.size()) {
+    : world_(&world), agents_(&agents), topics_(&topics), linked_(world.linked_chain_index()), views_(database.size()) {
   stats_.agents.resize(database.size());
   for (ChannelChain& c : chains.all()) {
     const std::size_t stages = c.size();
     chains_.push_back({std::move(c), std::vector<FilterTable>(stages), {}, stats_.stages.size()});
     for (std::size_t k = 0; k < stages; ++k) stats_.stages.push_back({chains_.back().stages.name(k), chains_.back().stages.topic(), 0, {}});
   }
-  const std::vector<ChannelStageConfig>& linked = world.linked_chain();
-  for (std::size_t c = 0; c < world.topic_communication.size(); ++c)
-    if (&linked == &world.topic_communication[c].stages) linked_ = c + 1;
   for (const Obstacle& o : world.obstacles) {
     const std::size_t n = o.points.size();
     for (std::size_t k = 0; k + 1 < n + (o.closed ? 1 : 0); ++k) {

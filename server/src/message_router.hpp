@@ -176,7 +176,7 @@ private:
   const AgentDirectory* agents_;
   const TopicDirectory* topics_;
   std::vector<Chain> chains_;  // the default chain first, then the topics' own
-  std::size_t linked_ = 0;     // the chain of WorldConfig::linked_chain()
+  std::size_t linked_;         // the chain of WorldConfig::linked_chain()
   std::vector<std::uint32_t> chain_by_topic_;  // by topic id: the index in chains_, grown as topics appear
   std::pair<std::size_t, std::size_t> running_{};  // the chain and stage called last, for errors
   std::vector<AgentView> views_;

@@ -115,6 +115,31 @@ TEST(TopicChains, ADefaultOnlyMapIsTheSingleChain) {
   }
 }
 
+// Observers draw links from the default chain, or when it has no stages from the first topic
+// chain that has some: here `beacon`'s range, with circles of 0.5 m around team b's agents,
+// 1 m apart, so that none of them reaches another (telemetry's empty chain would let everyone).
+TEST(TopicChains, ObserversSeeTheFirstTopicChainWithStagesWhenTheDefaultHasNone) {
+  std::string yaml = teams("    telemetry: []\n    beacon:\n    - {plugin: range}\n    other:\n    - {plugin: drop, probability: 0}\n");
+  const std::string team_b = "period: 0.05}";
+  yaml.replace(yaml.rfind(team_b), team_b.size(), "period: 0.05, COMMUNICATION_AREA: circle(0.5)}");
+  const WorldConfig world = parse_world(yaml, "topics.yaml", {});
+  ASSERT_EQ(world.topic_communication.size(), 3u);
+  EXPECT_EQ(world.linked_chain_index(), 2u) << "telemetry's chain is empty: beacon's, the second topic chain";
+  EXPECT_EQ(&world.linked_chain(), &world.topic_communication[1].stages);
+  PluginLoader p = plugins();
+  Engine engine(world, p, 1);
+  engine.step();  // every beacon sends at its first control step
+  const std::span<const AgentId> senders = engine.router().senders();
+  EXPECT_EQ(std::vector<AgentId>(senders.begin(), senders.end()), (std::vector<AgentId>{3, 4, 5})) << "team b, on topic beacon";
+  const FilterTable* filter = engine.router().filter();
+  ASSERT_NE(filter, nullptr) << "the range stage's table";
+  for (AgentId s : senders) {
+    EXPECT_FALSE(filter->hears_everyone(s));
+    const std::span<const AgentId> r = filter->receivers(s);
+    EXPECT_EQ(std::vector<AgentId>(r.begin(), r.end()), std::vector<AgentId>{s}) << "agent " << s << " reaches only itself";
+  }
+}
+
 TEST(TopicChains, TheTraceNamesTheTopicsStages) {
   const WorldConfig world = parse_world(teams("    default: [{plugin: drop, probability: 0.5}]\n    telemetry: [{plugin: drop, probability: 0.5}]\n"),
                                         "topics.yaml", {});
