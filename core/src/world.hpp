@@ -58,6 +58,7 @@ struct AgentConfig {
 struct ChannelStageConfig {
   std::string plugin;
   SourceLocation where;  // of the plugin name
+  std::string name;      // a channel stage's `name`, by which `set` and the statistics call it; empty: its plugin's
   Parameters parameters;
   std::vector<std::pair<std::string, SourceLocation>> keys;  // each parameter key and where it is
 };

@@ -706,6 +706,7 @@ private:
   std::vector<ChannelStageConfig> read_plugin_list(const YAML::Node& list, const std::string& k, const char* item_kind,
                                                    const std::string& owner) {
     std::vector<ChannelStageConfig> out;
+    const bool stage_names = owner == "channel";  // only a channel stage may be given a `name`
     if (!list.IsSequence())
       fail(list, k + ": expected a list of " + item_kind + "s (- plugin: NAME, then its parameters), got " + kind_of(list));
     for (const YAML::Node& item : list) {
@@ -717,9 +718,18 @@ private:
       stage.plugin = scalar(plugin->value, "plugin");
       if (stage.plugin.empty()) fail(plugin->value, "plugin: expected a " + owner + " plugin name or a path to a .so, got an empty text");
       stage.where = text_at(plugin->value);
+      const Field* name = stage_names ? find(sf, "name") : nullptr;
+      if (name) {
+        stage.name = scalar(name->value, "name");
+        if (!is_identifier(stage.name))
+          fail(name->value, "name: '" + stage.name + "' is not a valid name (letters, digits, _; not starting with a digit)");
+        for (const ChannelStageConfig& other : out)
+          if (other.name == stage.name)
+            fail(name->value, "name: '" + stage.name + "' is already the name of another stage of " + k + " (at " + place(other.where) + ")");
+      }
       Value::Map parameters;
       for (const Field& p : sf) {
-        if (p.key == "plugin") continue;
+        if (p.key == "plugin" || &p == name) continue;
         stage.keys.emplace_back(p.key, at(p.key_node));
         parameters.push_back({p.key, to_value(p.value, world_.constants, nullptr)});
       }

@@ -64,7 +64,8 @@ ChannelChain::ChannelChain(const WorldConfig& world, const std::vector<ChannelSt
     initialise(*stage, {config.parameters, stage_seed(world, topic_, k, description.name), world.time_step, world.agents.size()},
                config, description.name);
     stages_.push_back(std::move(stage));
-    names_.push_back(description.name);
+    names_.push_back(config.name.empty() ? description.name : config.name);
+    plugins_.push_back(description.name);
   }
   take_changes(world, stages, plugins);
 }
@@ -92,7 +93,9 @@ void ChannelChain::take_changes(const WorldConfig& world, const std::vector<Chan
         if (names_[k] == change.stage) targets.push_back(k);
       if (targets.empty())
         throw fail("no stage '" + change.stage + "' in " + label(topic_) + " (stages: " + listed(names_) + ")");
-      if (targets.size() > 1) throw fail("'" + change.stage + "' is more than one stage of " + label(topic_) + ": which one is meant is unclear");
+      if (targets.size() > 1)
+        throw fail("'" + change.stage + "' is more than one stage of " + label(topic_) +
+                   ": which one is meant is unclear (give each a `name` and set it by that)");
       const std::size_t target = targets.front();
       const std::vector<std::string> known = parameter_names(plugins.open(stages[target].plugin, PluginKind::channel)->description());
       for (const std::string& key : change.parameters.keys())
@@ -101,7 +104,7 @@ void ChannelChain::take_changes(const WorldConfig& world, const std::vector<Chan
       PluginObject<FilterModule>& stand_in = stand_ins[target];
       if (!stand_in) {
         stand_in = plugins.create<FilterModule>(stages[target].plugin);
-        initialise(*stand_in, {stages[target].parameters, 0, world.time_step, world.agents.size()}, stages[target], names_[target]);
+        initialise(*stand_in, {stages[target].parameters, 0, world.time_step, world.agents.size()}, stages[target], plugins_[target]);
       }
       try {
         stand_in->change(change.parameters);

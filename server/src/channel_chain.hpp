@@ -22,7 +22,9 @@ public:
 
   std::size_t size() const { return stages_.size(); }
   FilterModule& stage(std::size_t k) { return *stages_[k]; }
+  // What `set`, errors and statistics call stage k: its `name` in the config, or its plugin's.
   const std::string& name(std::size_t k) const { return names_[k]; }
+  const std::string& plugin(std::size_t k) const { return plugins_[k]; }
   const std::string& topic() const { return topic_; }
   // Passes the parameter changes due at `time` (for the messages sent then and later) to their
   // stages, in the order they were asked for.
@@ -39,6 +41,7 @@ private:
   std::string topic_;
   std::vector<PluginObject<FilterModule>> stages_;
   std::vector<std::string> names_;
+  std::vector<std::string> plugins_;
   std::vector<Change> changes_;  // by time, then in the order asked
   std::size_t next_change_ = 0;
 };

@@ -23,7 +23,9 @@ MessageRouter::MessageRouter(const WorldConfig& world, const StateDatabase& data
   for (ChannelChain& c : chains.all()) {
     const std::size_t stages = c.size();
     chains_.push_back({std::move(c), std::vector<FilterTable>(stages), {}, stats_.stages.size()});
-    for (std::size_t k = 0; k < stages; ++k) stats_.stages.push_back({chains_.back().stages.name(k), chains_.back().stages.topic(), 0, {}});
+    const ChannelChain& chain = chains_.back().stages;
+    for (std::size_t k = 0; k < stages; ++k)
+      stats_.stages.push_back({chain.plugin(k), chain.name(k) == chain.plugin(k) ? std::string() : chain.name(k), chain.topic(), 0, {}});
   }
   for (const Obstacle& o : world.obstacles) {
     const std::size_t n = o.points.size();

@@ -33,6 +33,8 @@ struct AgentMessageStats {
 
 struct StageStats {
   std::string plugin;
+  std::string name;   // its `name` in the config; empty: none
+  const std::string& label() const { return name.empty() ? plugin : name; }  // what traces and summaries call it
   std::string topic;  // the topic whose own chain it is in; empty in the default chain
   std::uint64_t dropped = 0;
   std::map<std::string, std::uint64_t, std::less<>> reasons;  // transparent: counted without a string per drop

@@ -198,7 +198,7 @@ std::string summary_text(const RunSummary& s) {
     if (stage.dropped > 0) {
       std::string reasons;
       for (const auto& [reason, count] : stage.reasons) reasons += fmt::format("{}{} {}", reasons.empty() ? "" : ", ", count, reason);
-      text += fmt::format("\n  {}{} dropped {} ({})", stage.topic.empty() ? "" : stage.topic + ": ", stage.plugin, stage.dropped, reasons);
+      text += fmt::format("\n  {}{} dropped {} ({})", stage.topic.empty() ? "" : stage.topic + ": ", stage.label(), stage.dropped, reasons);
     }
   return text + real_agents_text(s) + metrics_text(s);
 }
@@ -235,6 +235,7 @@ void write_stats_json(const std::filesystem::path& file, const RunSummary& s) {
   nlohmann::ordered_json stages = nlohmann::ordered_json::array();
   for (const StageStats& stage : m.stages) {
     nlohmann::ordered_json entry = {{"plugin", stage.plugin}};
+    if (!stage.name.empty()) entry["name"] = stage.name;
     if (!stage.topic.empty()) entry["topic"] = stage.topic;
     entry["dropped"] = stage.dropped;
     entry["reasons"] = stage.reasons;

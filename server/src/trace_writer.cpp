@@ -20,7 +20,7 @@ TraceWriter::TraceWriter(const std::filesystem::path& file, const StateDatabase&
     const StageStats& stage = stats.stages[k];
     std::size_t place = 0;
     while (place < k && stats.stages[k - place - 1].topic == stage.topic) ++place;
-    stages_.push_back(csv_field((stage.topic.empty() ? "" : stage.topic + "/") + std::to_string(place) + ":" + stage.plugin));
+    stages_.push_back(csv_field((stage.topic.empty() ? "" : stage.topic + "/") + std::to_string(place) + ":" + stage.label()));
   }
   buffer_ = std::string(trace_header) + "\n";
   flush();

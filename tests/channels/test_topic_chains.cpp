@@ -140,8 +140,8 @@ TEST(TopicChains, ObserversSeeTheFirstTopicChainWithStagesWhenTheDefaultHasNone)
   }
 }
 
-TEST(TopicChains, TheTraceNamesTheTopicsStages) {
-  const WorldConfig world = parse_world(teams("    default: [{plugin: drop, probability: 0.5}]\n    telemetry: [{plugin: drop, probability: 0.5}]\n"),
+TEST(TopicChains, TheTraceNamesTheTopicsStagesAndTheirNames) {
+  const WorldConfig world = parse_world(teams("    default: [{plugin: drop, probability: 0.5}]\n    telemetry: [{plugin: drop, name: lossy, probability: 0.5}]\n"),
                                         "topics.yaml", {});
   PluginLoader p = plugins();
   Engine engine(world, p, 1);
@@ -159,7 +159,7 @@ TEST(TopicChains, TheTraceNamesTheTopicsStages) {
   std::stringstream text;
   text << in.rdbuf();
   EXPECT_NE(text.str().find(",telemetry,"), std::string::npos);
-  EXPECT_NE(text.str().find(",telemetry/0:drop,random loss"), std::string::npos) << "telemetry's own chain";
+  EXPECT_NE(text.str().find(",telemetry/0:lossy,random loss"), std::string::npos) << "telemetry's own chain, its stage by its name";
   EXPECT_NE(text.str().find(",0:drop,random loss"), std::string::npos) << "the default chain, named as without topics";
   std::filesystem::remove(file);
 }
@@ -206,6 +206,31 @@ TEST(ParameterChanges, AScheduleSetsAnotherStagesParameterFromItsTime) {
   EXPECT_EQ(r.stats.dropped, 10u * 6 * 5) << "10 rounds of 6 broadcasts to 5 others";
 }
 
+// Two stages of one plugin: the one given a `name` is set by it, the other keeps its own
+// parameters; statistics and traces call the named one by its name.
+TEST(ParameterChanges, ANamedStageIsSetByItsName) {
+  const Trial r = run(teams(R"(
+  - {plugin: drop, name: lossy, probability: 0}
+  - {plugin: drop, probability: 0}
+  - plugin: schedule
+    events:
+    - {from: 0.5, set: {lossy: {probability: 1}}}
+)"),
+                      100);
+  ASSERT_EQ(r.stats.stages.size(), 3u);
+  EXPECT_EQ(r.stats.stages[0].plugin, "drop");
+  EXPECT_EQ(r.stats.stages[0].name, "lossy");
+  EXPECT_EQ(r.stats.stages[0].label(), "lossy");
+  EXPECT_EQ(r.stats.stages[1].name, "");
+  EXPECT_EQ(r.stats.stages[1].label(), "drop");
+  EXPECT_EQ(r.stats.stages[0].dropped, 10u * 6 * 5) << "10 rounds of 6 broadcasts to 5 others, from 0.5 s";
+  EXPECT_EQ(r.stats.stages[1].dropped, 0u);
+  for (const MessageEvent& e : r.events)
+    if (e.kind == MessageEvent::Kind::dropped) {
+      EXPECT_GE(e.sent_step, 50u);
+    }
+}
+
 TEST(ParameterChanges, ADelayChangesForTheMessagesSentFromThen) {
   const Trial r = run(teams(R"(
   - plugin: delay
@@ -239,7 +264,18 @@ TEST(ParameterChanges, ErrorsNameTheirPlaceAtLoad) {
   const std::string fixed = error("  - plugin: range\n" + schedule + "    - {from: 1, set: {range: {area: both}}}\n");
   EXPECT_NE(fixed.find("channel 'range': its parameters cannot change during a run"), std::string::npos) << fixed;
   const std::string two = error(drop + drop + schedule + "    - {from: 1, set: {drop: {probability: 1}}}\n");
-  EXPECT_NE(two.find("'drop' is more than one stage of COMMUNICATION"), std::string::npos) << two;
+  EXPECT_NE(two.find("'drop' is more than one stage of COMMUNICATION: which one is meant is unclear (give each a `name`"),
+            std::string::npos)
+      << two;
+  const std::string named = "  - {plugin: drop, name: lossy, probability: 0.1}\n";
+  const std::string by_plugin = error(named + schedule + "    - {from: 1, set: {drop: {probability: 1}}}\n");
+  EXPECT_NE(by_plugin.find("no stage 'drop' in COMMUNICATION (stages: lossy, schedule)"), std::string::npos) << by_plugin;
+  const std::string twice = error(named + named);
+  EXPECT_NE(twice.find("topics.yaml:15:26: name: 'lossy' is already the name of another stage of COMMUNICATION (at 14:14)"),
+            std::string::npos)
+      << twice;
+  const std::string invalid = error("  - {plugin: drop, name: 2nd, probability: 0.1}\n");
+  EXPECT_NE(invalid.find("topics.yaml:14:26: name: '2nd' is not a valid name"), std::string::npos) << invalid;
   const std::string until = error(drop + schedule + "    - {from: 1, until: 2, set: {drop: {probability: 1}}}\n");
   EXPECT_NE(until.find("until: a set holds until a later event sets the parameters again"), std::string::npos) << until;
   const std::string empty = error(drop + schedule + "    - {from: 1, set: {drop: 1}}\n");

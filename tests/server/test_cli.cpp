@@ -153,7 +153,8 @@ TEST(ServerCli, SigintStopsCleanlyWithEverythingFlushed) {
 }
 
 // --trace, stopped by SIGINT halfway: every message in it has its sent line before its
-// deliveries and drops, the counts are the --stats ones, and ascari-trace sums it up.
+// deliveries and drops, the counts are the --stats ones, and ascari-trace sums it up (calling
+// the named stage by its name).
 TEST(ServerCli, TraceIsCompleteAfterSigintAndAscariTraceSumsItUp) {
   const std::string config = write_config("trace.yaml", R"(
 WORLD:
@@ -168,6 +169,7 @@ WORLD:
   COMMUNICATION:
   - plugin: range
   - plugin: drop
+    name: loss
     probability: 0.2
 )");
   const std::string trace = temp_path("trace.csv"), stats = temp_path("trace.json");
@@ -200,11 +202,14 @@ WORLD:
   EXPECT_EQ(delivered, j["messages_delivered"].get<std::uint64_t>());
   EXPECT_EQ(dropped, j["messages_dropped"].get<std::uint64_t>());
   EXPECT_GT(dropped, 0u);
+  EXPECT_EQ(j["channel_stages"][1]["plugin"], "drop");
+  EXPECT_EQ(j["channel_stages"][1]["name"], "loss") << "a stage's name, when it has one";
+  EXPECT_FALSE(j["channel_stages"][0].contains("name"));
 
   const ProcessResult summary = run({ASCARI_BIN_DIR "/ascari-trace", trace, "--links", "2"});
   ASSERT_EQ(summary.exit_code, 0) << summary.err;
   EXPECT_NE(summary.out.find(std::to_string(sent.size()) + " messages sent"), std::string::npos) << summary.out;
-  EXPECT_NE(summary.out.find("1:drop"), std::string::npos) << summary.out;
+  EXPECT_NE(summary.out.find("1:loss"), std::string::npos) << summary.out;
   EXPECT_NE(summary.out.find("random loss " + std::to_string(dropped)), std::string::npos) << summary.out;
   const ProcessResult bad = run({ASCARI_BIN_DIR "/ascari-trace", config});
   EXPECT_EQ(bad.exit_code, 2);

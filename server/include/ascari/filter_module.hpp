@@ -225,7 +225,7 @@ struct ParameterChange {
 };
 
 struct ChannelSetup {
-  Parameters parameters;  // the stage's entry in COMMUNICATION, `plugin` excepted
+  Parameters parameters;  // the stage's entry in COMMUNICATION, `plugin` and `name` excepted
   std::uint64_t seed = 0;  // this stage's own, derived from the world's SEED and its place in the chain
   double time_step = 0;
   std::size_t agents = 0;
