@@ -1,9 +1,14 @@
 #include "worker_pool.hpp"
 
+#include <algorithm>
+
 namespace ascari {
 
 namespace {
 constexpr int spin_rounds = 4000;
+// About eight chunks per thread, in whole integration batches (64 agents): enough to even out
+// a slow thread, few enough that taking one costs nothing.
+constexpr std::size_t chunks_per_thread = 8, batch = 64;
 
 template <class T, class Done>
 void spin_then_wait(const std::atomic<T>& value, T seen, Done done) {
@@ -17,8 +22,8 @@ void spin_then_wait(const std::atomic<T>& value, T seen, Done done) {
 }
 }  // namespace
 
-WorkerPool::WorkerPool(unsigned threads) : errors_(threads == 0 ? 1 : threads) {
-  for (unsigned w = 1; w < errors_.size(); ++w) threads_.emplace_back([this, w] { work(w); });
+WorkerPool::WorkerPool(unsigned threads) : failures_(threads == 0 ? 1 : threads) {
+  for (unsigned w = 1; w < failures_.size(); ++w) threads_.emplace_back([this, w] { work(w); });
 }
 
 WorkerPool::~WorkerPool() {
@@ -28,26 +33,41 @@ WorkerPool::~WorkerPool() {
   for (std::thread& t : threads_) t.join();
 }
 
-void WorkerPool::run_chunk(unsigned worker) {
-  const std::size_t n = size();
-  const std::size_t begin = count_ * worker / n, end = count_ * (worker + 1) / n;
-  try {
-    if (begin < end) (*task_)(worker, begin, end);
-  } catch (...) {
-    errors_[worker] = std::current_exception();
+void WorkerPool::take_chunks(unsigned worker) {
+  if (!chunked_) {
+    try {
+      (*task_)(worker, worker, worker + 1);
+    } catch (...) {
+      failures_[worker] = {worker, std::current_exception()};
+    }
+    return;
+  }
+  for (;;) {
+    const std::size_t begin = next_.fetch_add(chunk_, std::memory_order_relaxed);
+    if (begin >= count_) return;
+    try {
+      (*task_)(worker, begin, std::min(count_, begin + chunk_));
+    } catch (...) {
+      // Chunks are taken in ascending order: a worker's first failure is its lowest.
+      if (!failures_[worker].error) failures_[worker] = {begin, std::current_exception()};
+    }
   }
 }
 
-void WorkerPool::run(std::size_t count, const Task& task) {
+void WorkerPool::start(const Task& task, std::size_t count, bool chunked) {
   task_ = &task;
   count_ = count;
-  for (std::exception_ptr& e : errors_) e = nullptr;
+  chunked_ = chunked;
+  const std::size_t per_chunk = (count + chunks_per_thread * size() - 1) / (chunks_per_thread * size());
+  chunk_ = std::max(batch, (per_chunk + batch - 1) / batch * batch);
+  next_.store(0, std::memory_order_relaxed);
+  for (Failure& f : failures_) f = {};
   if (!threads_.empty()) {
     pending_.store(static_cast<unsigned>(threads_.size()), std::memory_order_relaxed);
     generation_.fetch_add(1, std::memory_order_acq_rel);
     generation_.notify_all();
   }
-  run_chunk(0);
+  take_chunks(0);
   if (!threads_.empty()) {
     unsigned left = pending_.load(std::memory_order_acquire);
     while (left != 0) {
@@ -55,9 +75,17 @@ void WorkerPool::run(std::size_t count, const Task& task) {
       left = pending_.load(std::memory_order_acquire);
     }
   }
-  for (const std::exception_ptr& e : errors_)
-    if (e) std::rethrow_exception(e);
+  rethrow_lowest();
 }
+
+void WorkerPool::rethrow_lowest() {
+  const Failure* lowest = nullptr;
+  for (const Failure& f : failures_)
+    if (f.error && (!lowest || f.begin < lowest->begin)) lowest = &f;
+  if (lowest) std::rethrow_exception(lowest->error);
+}
+
+void WorkerPool::run(std::size_t count, const Task& task) { start(task, count, true); }
 
 void WorkerPool::run_side_by_side(const std::function<void()>& first, const std::function<void()>& second) {
   if (threads_.empty()) {
@@ -65,11 +93,12 @@ void WorkerPool::run_side_by_side(const std::function<void()>& first, const std:
     second();
     return;
   }
-  // One index per thread: the caller's chunk is index 0, the first worker's index 1.
-  run(size(), [&](unsigned worker, std::size_t, std::size_t) {
-    if (worker == 0) first();
-    if (worker == 1) second();
-  });
+  start(
+      [&](unsigned worker, std::size_t, std::size_t) {
+        if (worker == 0) first();
+        if (worker == 1) second();
+      },
+      size(), false);
 }
 
 void WorkerPool::work(unsigned worker) {
@@ -78,7 +107,7 @@ void WorkerPool::work(unsigned worker) {
     spin_then_wait(generation_, seen, [&] { return generation_.load(std::memory_order_acquire) != seen; });
     seen = generation_.load(std::memory_order_acquire);
     if (stopping_.load(std::memory_order_acquire)) return;
-    run_chunk(worker);
+    take_chunks(worker);
     if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) pending_.notify_one();
   }
 }

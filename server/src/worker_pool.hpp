@@ -1,6 +1,7 @@
-// A fixed pool of threads that splits a range of agents into one contiguous chunk per thread,
-// the caller taking the first, or runs two independent jobs side by side. Agents are independent within a step, so any split gives the
-// same result; threads spin briefly between steps, then sleep.
+// A fixed pool of threads that runs a task over a range of agents in chunks, which the threads
+// take in turn until none is left (a thread that the machine slows down takes fewer), or runs
+// two independent jobs side by side. Agents are independent within a step, so any split gives
+// the same result; threads spin briefly between steps, then sleep.
 #pragma once
 
 #include <atomic>
@@ -21,8 +22,9 @@ public:
   WorkerPool& operator=(const WorkerPool&) = delete;
 
   unsigned size() const { return static_cast<unsigned>(threads_.size()) + 1; }
-  // Runs task over [0, count) and returns when every chunk is done; rethrows the exception of
-  // the lowest chunk that threw.
+  // Runs task over [0, count) in chunks and returns when every chunk is done; the calling
+  // thread is worker 0. Rethrows the exception of the lowest chunk that threw, so that the
+  // error reported does not depend on the thread count.
   void run(std::size_t count, const Task& task);
   // Two independent jobs at once: `first` on the calling thread, `second` on another. With one
   // thread, one after the other, and second not at all when first throws. Rethrows first's
@@ -30,13 +32,21 @@ public:
   void run_side_by_side(const std::function<void()>& first, const std::function<void()>& second);
 
 private:
+  struct Failure {
+    std::size_t begin = 0;  // of the chunk that threw
+    std::exception_ptr error;
+  };
+  void start(const Task& task, std::size_t count, bool chunked);
   void work(unsigned worker);
-  void run_chunk(unsigned worker);
+  void take_chunks(unsigned worker);
+  void rethrow_lowest();
 
   std::vector<std::thread> threads_;
-  std::vector<std::exception_ptr> errors_;
+  std::vector<Failure> failures_;  // per worker: its lowest chunk that threw
   const Task* task_ = nullptr;
-  std::size_t count_ = 0;
+  std::size_t count_ = 0, chunk_ = 0;
+  bool chunked_ = true;  // false: each worker runs the task once, on its own index
+  std::atomic<std::size_t> next_{0};  // the first agent of the next chunk to take
   std::atomic<std::uint64_t> generation_{0};
   std::atomic<unsigned> pending_{0};
   std::atomic<bool> stopping_{false};

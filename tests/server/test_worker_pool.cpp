@@ -1,5 +1,5 @@
-// The worker pool: every agent in exactly one chunk, the lowest chunk's exception, and two jobs
-// side by side on two threads (one after the other on one).
+// The worker pool: every agent in exactly one chunk, the lowest failing agent's exception, and
+// two jobs side by side on two threads (one after the other on one).
 #include "worker_pool.hpp"
 
 #include <gtest/gtest.h>
@@ -23,15 +23,20 @@ TEST(WorkerPool, EveryIndexIsInExactlyOneChunk) {
   }
 }
 
-TEST(WorkerPool, TheLowestChunksExceptionIsRethrown) {
-  WorkerPool pool(3);
-  try {
-    pool.run(9, [](unsigned worker, std::size_t, std::size_t) {
-      if (worker > 0) throw std::runtime_error("chunk " + std::to_string(worker));
-    });
-    FAIL();
-  } catch (const std::runtime_error& e) {
-    EXPECT_STREQ(e.what(), "chunk 1");
+// Agents 300, 400, ... fail: whatever the chunks and the thread count, the error reported is
+// the lowest agent's.
+TEST(WorkerPool, TheLowestFailingAgentsExceptionIsRethrown) {
+  for (unsigned threads : {1u, 2u, 3u}) {
+    WorkerPool pool(threads);
+    try {
+      pool.run(1000, [](unsigned, std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i)
+          if (i >= 300 && i % 100 == 0) throw std::runtime_error("agent " + std::to_string(i));
+      });
+      FAIL();
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "agent 300") << threads << " threads";
+    }
   }
 }
 
