@@ -320,6 +320,9 @@ void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step,
   for (AgentId r : receivers_) mailboxes[r].inbox = {};
   receivers_.clear();
   schedule_.take_due(step, due_);
+  // Counted per run of equal delays (most messages due at a step were sent together): one
+  // look-up in the map per run instead of one per message.
+  std::uint64_t delay = 0, same_delay = 0;
   for (const Pending& p : due_) {
     const SharedMessage& m = *p.message;
     if (m.sender >= views_.size()) {
@@ -332,11 +335,17 @@ void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step,
     stats_.agents[m.sender].delivered += 1;
     stats_.agents[p.receiver].received += 1;
     stats_.agents[p.receiver].bytes_received += m.bytes.size();
-    stats_.delay_steps[step - m.sent_step] += 1;
+    if (step - m.sent_step != delay && same_delay > 0) {
+      stats_.delay_steps[delay] += same_delay;
+      same_delay = 0;
+    }
+    delay = step - m.sent_step;
+    ++same_delay;
     if (keep_events_)
       events_.push_back({MessageEvent::Kind::delivered, p.id, m.sender, p.receiver, topic_name(m.topic), type_name(m.type_hash),
                          m.bytes.size(), m.sent_step, step, -1, {}, p.reception});
   }
+  if (same_delay > 0) stats_.delay_steps[delay] += same_delay;
   filling_ ^= 1;
   MessageList& list = inboxes_[filling_];
   list.clear();

@@ -416,8 +416,9 @@ private:
     return {out, count};
   }
   // Sorts a look-up's few ids. Up to 8 (the usual case) they go through a local array, padded
-  // with the largest id and sorted by a branch-free network of 19 compare-exchanges: the
-  // branches of an insertion sort are unpredictable and cost more than the scan itself.
+  // with the largest id and sorted by a branch-free network (5 compare-exchanges for up to 4,
+  // 19 for up to 8): the branches of an insertion sort are unpredictable and cost more than the
+  // scan itself.
   static void sort_short(AgentId* ids, std::size_t n) {
     if (n <= 1) return;
     if (n > 8) {
@@ -425,12 +426,20 @@ private:
       return;
     }
     AgentId a[8];
-    for (std::size_t k = 0; k < 8; ++k) a[k] = k < n ? ids[k] : std::numeric_limits<AgentId>::max();
+    const std::size_t width = n <= 4 ? 4 : 8;
+    for (std::size_t k = 0; k < width; ++k) a[k] = k < n ? ids[k] : std::numeric_limits<AgentId>::max();
     const auto exchange = [&a](int i, int j) {
       const AgentId x = a[i], y = a[j];
       a[i] = x < y ? x : y;
       a[j] = x < y ? y : x;
     };
+    if (width == 4) {
+      exchange(0, 1), exchange(2, 3);
+      exchange(0, 2), exchange(1, 3);
+      exchange(1, 2);
+      std::copy(a, a + n, ids);
+      return;
+    }
     exchange(0, 2), exchange(1, 3), exchange(4, 6), exchange(5, 7);
     exchange(0, 4), exchange(1, 5), exchange(2, 6), exchange(3, 7);
     exchange(0, 1), exchange(2, 3), exchange(4, 5), exchange(6, 7);
