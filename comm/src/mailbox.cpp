@@ -107,10 +107,11 @@ void MailboxPort::send(std::uint32_t topic, std::span<const std::string> to, std
 }
 
 void MailboxPort::accept() {
+  // Most agents have no mail at most steps: their topics are not even looked at, and their
+  // mailbox is only read (a line that stays clean needs no writing back).
+  if (!holding_ && mailbox_->inbox.empty()) return;
   const Inbox inbox = mailbox_->inbox;
   mailbox_->inbox = {};
-  // Most agents have no mail at most steps: their topics are not even looked at.
-  if (!holding_ && inbox.empty()) return;
   for (Topic& t : open_) t.taken.clear();
   // Delivered at the last step and not taken: its producer keeps it until now.
   if (!fresh_taken_) sort_into_topics(fresh_);
