@@ -41,7 +41,7 @@ void RunControl::stop() {
 
 bool RunControl::paused() const {
   std::lock_guard lock(mutex_);
-  return holding_ && granted_ == 0;
+  return holding_ && granted_ == 0 && !stepping_.load(std::memory_order_acquire);
 }
 
 bool RunControl::next_step(std::chrono::milliseconds wait) {

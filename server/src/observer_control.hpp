@@ -31,7 +31,8 @@ public:
   void stop();
 
   double speed() const { return speed_.load(std::memory_order_relaxed); }
-  // Paused with no step left to run.
+  // Paused with no step left to run, and no step in flight: a pause asked during a step is
+  // reported once that step is over.
   bool paused() const;
   // Paused, perhaps with single steps left: the run must ask next_step() before stepping.
   bool holding() const { return holding_.load(std::memory_order_relaxed); }
@@ -40,6 +41,8 @@ public:
   // For the run, before a step when holding(): true when a step may run now (a granted
   // single step); otherwise waits up to `wait` for a change and returns false.
   bool next_step(std::chrono::milliseconds wait);
+  // For the run, around Engine::step().
+  void set_stepping(bool stepping) { stepping_.store(stepping, std::memory_order_release); }
   // For the run, after each step (once its listener was told): uses up a granted step, so
   // that paused() is true only once the last one is over.
   void step_taken();
@@ -51,6 +54,7 @@ private:
   std::uint64_t granted_ = 0;
   std::atomic<double> speed_;
   std::atomic<bool> stop_{false};
+  std::atomic<bool> stepping_{false};
 };
 
 // One line of the control channel applied to `control`; the error to send back when it is

@@ -72,7 +72,9 @@ RunSummary run_simulation(Engine& engine, const RunOptions& options, const std::
         pace_wall = Clock::now();
         pace_sim = db.time();
       }
+      if (options.control) options.control->set_stepping(true);
       engine.step();
+      if (options.control) options.control->set_stepping(false);
       if (record && db.step() % world.record_every == 0) record->write(db);
       if (trace) trace->write(engine.message_events());
       if (options.listener) options.listener->stepped(engine);

@@ -254,6 +254,17 @@ TEST(ControlCommands, LinesDriveTheRunControl) {
   EXPECT_EQ(speed_text(10), "10");
 }
 
+// A pause asked while a step is in flight is reported once the step is over.
+TEST(ControlCommands, APauseDuringAStepIsReportedWhenTheStepEnds) {
+  RunControl c(0, false);
+  c.set_stepping(true);
+  c.pause();
+  EXPECT_TRUE(c.holding()) << "no further step starts";
+  EXPECT_FALSE(c.paused()) << "the step in flight is still running";
+  c.set_stepping(false);
+  EXPECT_TRUE(c.paused());
+}
+
 TEST(ControlCommands, AResumeWakesAWaitingRun) {
   RunControl c(0, true);
   std::thread resumer([&] {
