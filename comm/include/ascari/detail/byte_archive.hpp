@@ -25,6 +25,7 @@ public:
   explicit ByteOutputArchive(std::vector<std::uint8_t>& buffer) : OutputArchive(this), buffer_(buffer) {}
 
   void saveBinary(const void* data, std::size_t size) {
+    if (size == 0) return;  // data may be null then (an empty container's), which memcpy must not see
     if (buffer_.size() - written_ < size) buffer_.resize(std::max(2 * buffer_.size(), written_ + size));
     std::memcpy(buffer_.data() + written_, data, size);
     written_ += size;
@@ -42,6 +43,7 @@ public:
       : InputArchive(this), begin_(in.data()), next_(in.data()), end_(in.data() + in.size()) {}
 
   void loadBinary(void* data, std::size_t size) {
+    if (size == 0) return;  // as in saveBinary()
     if (size > left()) throw cereal::Exception(ends_early(size));
     std::memcpy(data, next_, size);
     next_ += size;
@@ -49,7 +51,8 @@ public:
   std::size_t left() const { return static_cast<std::size_t>(end_ - next_); }
 
   // A container announcing more elements than there are bytes left is corrupt (every element
-  // takes at least a byte): refused before the container is resized to it.
+  // takes at least a byte; a container of empty structs, whose elements take none, is the one
+  // exception, and is refused too): refused before the container is resized to it.
   void check_size(std::uint64_t elements) const {
     if (elements > left())
       throw cereal::Exception("a container announces " + std::to_string(elements) + " elements at byte " +
