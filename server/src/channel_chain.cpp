@@ -8,8 +8,6 @@
 namespace ascari {
 
 namespace {
-std::string label(const std::string& topic) { return topic.empty() ? "COMMUNICATION" : "COMMUNICATION: " + topic; }
-
 std::string listed(const std::vector<std::string>& names) {
   std::string list;
   for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
@@ -49,7 +47,7 @@ ChannelChain::ChannelChain(const WorldConfig& world, const std::vector<ChannelSt
     try {
       library = plugins.open(config.plugin, PluginKind::channel);
     } catch (const PluginError& e) {
-      throw ConfigError(config.where, label(topic_) + ": " + e.what());
+      throw ConfigError(config.where, label() + ": " + e.what());
     }
     const PluginDescription& description = library->description();
     const std::vector<std::string> known = parameter_names(description);
@@ -92,9 +90,9 @@ void ChannelChain::take_changes(const WorldConfig& world, const std::vector<Chan
       for (std::size_t k = 0; k < names_.size(); ++k)
         if (names_[k] == change.stage) targets.push_back(k);
       if (targets.empty())
-        throw fail("no stage '" + change.stage + "' in " + label(topic_) + " (stages: " + listed(names_) + ")");
+        throw fail("no stage '" + change.stage + "' in " + label() + " (stages: " + listed(names_) + ")");
       if (targets.size() > 1)
-        throw fail("'" + change.stage + "' is more than one stage of " + label(topic_) +
+        throw fail("'" + change.stage + "' is more than one stage of " + label() +
                    ": which one is meant is unclear (give each a `name` and set it by that)");
       const std::size_t target = targets.front();
       const std::vector<std::string> known = parameter_names(plugins.open(stages[target].plugin, PluginKind::channel)->description());
@@ -118,6 +116,8 @@ void ChannelChain::take_changes(const WorldConfig& world, const std::vector<Chan
   }
   std::stable_sort(changes_.begin(), changes_.end(), [](const Change& a, const Change& b) { return a.at < b.at; });
 }
+
+std::string ChannelChain::label() const { return topic_.empty() ? "COMMUNICATION" : "COMMUNICATION: " + topic_; }
 
 void ChannelChain::apply_changes(double time) {
   for (; next_change_ < changes_.size() && changes_[next_change_].at <= time; ++next_change_) {

@@ -26,6 +26,8 @@ public:
   const std::string& name(std::size_t k) const { return names_[k]; }
   const std::string& plugin(std::size_t k) const { return plugins_[k]; }
   const std::string& topic() const { return topic_; }
+  // Where the chain is in the config, for messages: "COMMUNICATION" or "COMMUNICATION: TOPIC".
+  std::string label() const;
   // Passes the parameter changes due at `time` (for the messages sent then and later) to their
   // stages, in the order they were asked for.
   void apply_changes(double time);

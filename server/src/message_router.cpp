@@ -89,8 +89,8 @@ MessageRouter::Chain& MessageRouter::chain_of(std::uint32_t topic) {
 void MessageRouter::fail(const std::exception& e, std::uint64_t step) const {
   const auto [c, k] = running_;
   const ChannelChain& chain = chains_[c].stages;
-  throw ChannelError("channel '" + chain.name(k) + "' (stage " + std::to_string(k + 1) + " of COMMUNICATION" +
-                     (chain.topic().empty() ? "" : ": " + chain.topic()) + ") failed at step " + std::to_string(step) + ": " + e.what());
+  throw ChannelError("channel '" + chain.name(k) + "' (stage " + std::to_string(k + 1) + " of " + chain.label() + ") failed at step " +
+                     std::to_string(step) + ": " + e.what());
 }
 
 void MessageRouter::Schedule::add(std::uint64_t step, Pending p) {
