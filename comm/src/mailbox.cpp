@@ -85,6 +85,10 @@ std::uint32_t MailboxPort::open_topic(std::string_view topic, const TypeTag& typ
       return static_cast<std::uint32_t>(&t - open_.data());
     }
   topics_->add_type(type);
+  if (open_.empty()) {
+    first_topic_ = id;
+    first_type_hash_ = type.hash;
+  }
   open_.push_back({id, type, {}, {}});
   return static_cast<std::uint32_t>(open_.size() - 1);
 }
@@ -112,14 +116,19 @@ void MailboxPort::accept() {
   if (!holding_ && mailbox_->inbox.empty()) return;
   const Inbox inbox = mailbox_->inbox;
   mailbox_->inbox = {};
-  for (Topic& t : open_) t.taken.clear();
-  // Delivered at the last step and not taken: its producer keeps it until now.
-  if (!fresh_taken_) sort_into_topics(fresh_);
+  // Holding nothing, every topic's lists are empty: they are not looked at either (they lie
+  // apart from the port, a cache miss each with thousands of agents).
+  const bool held = holding_;
+  if (held) {
+    for (Topic& t : open_) t.taken.clear();
+    // Delivered at the last step and not taken: its producer keeps it until now.
+    if (!fresh_taken_) sort_into_topics(fresh_);
+  }
   fresh_ = {};
   fresh_taken_ = false;
   const bool all_for_the_only_topic =
-      open_.size() == 1 && open_[0].unread.empty() &&
-      std::all_of(inbox.messages.begin(), inbox.messages.end(), [&](const IncomingMessage& m) { return m.topic == open_[0].id; });
+      open_.size() == 1 && (!held || open_[0].unread.empty()) &&
+      std::all_of(inbox.messages.begin(), inbox.messages.end(), [&](const IncomingMessage& m) { return m.topic == first_topic_; });
   if (all_for_the_only_topic) {
     fresh_ = inbox;
   } else {
@@ -138,28 +147,32 @@ void MailboxPort::sort_into_topics(const Inbox& inbox) {
   // Messages on topics this agent has no receiver for reached it, and are not kept.
 }
 
-void MailboxPort::check_types(const Topic& t, std::span<const IncomingMessage> messages) const {
+void MailboxPort::check_types(std::uint32_t topic, std::uint64_t type_hash, std::span<const IncomingMessage> messages) const {
   for (const IncomingMessage& m : messages)
-    if (m.type_hash != t.type.hash)
+    if (m.type_hash != type_hash) {
+      const Topic& t = open_[topic];
       throw std::runtime_error("topic '" + std::string(topics_->name(t.id)) + "': a message from '" + agents_->name(m.sender) +
                                "' has type '" + std::string(topics_->type_name(m.type_hash)) + "', but agent '" +
                                agents_->name(self_) + "' receives '" + t.type.name + "'");
+    }
 }
 
 std::span<const IncomingMessage> MailboxPort::take(std::uint32_t topic) {
   if (topic >= open_.size()) throw std::out_of_range("MailboxPort::take: topic " + std::to_string(topic) + " was not opened");
   // Nothing unread nor taken on any topic (most agents, most steps): the topics are not even looked at.
   if (!holding_) return {};
-  Topic& t = open_[topic];
-  t.taken.clear();
   // Checked before anything is taken: a refused message leaves the topic as it was.
   if (topic == 0 && !fresh_.empty() && !fresh_taken_) {  // fresh_ is only ever for the first topic
-    check_types(t, fresh_.messages);
+    // The first take() since accept(), which left every topic's `taken` empty: the topic's
+    // lists need no look.
+    check_types(0, first_type_hash_, fresh_.messages);
     fresh_taken_ = true;
     return fresh_.messages;
   }
+  Topic& t = open_[topic];
+  t.taken.clear();
   if (t.unread.empty()) return {};
-  check_types(t, t.unread.messages());
+  check_types(topic, t.type.hash, t.unread.messages());
   t.taken.swap(t.unread);
   holding_ = true;
   return t.taken.messages();

@@ -167,7 +167,7 @@ private:
     MessageList taken;  // returned by the last take(), alive until the next take() or accept()
   };
   void sort_into_topics(const Inbox& inbox);
-  void check_types(const Topic& topic, std::span<const IncomingMessage> messages) const;
+  void check_types(std::uint32_t topic, std::uint64_t type_hash, std::span<const IncomingMessage> messages) const;
 
   Mailbox* mailbox_;
   bool holding_ = false;  // fresh_, or some topic's unread or taken, is not empty
@@ -176,6 +176,10 @@ private:
   // The last inbox, when all of it is for the only open topic and nothing older is unread:
   // take() then hands it out as it is, with no copy.
   Inbox fresh_;
+  // The first topic's, as in open_[0], here too: the usual delivery (every message for an
+  // agent's only topic) is checked without a look at open_.
+  std::uint32_t first_topic_ = 0;
+  std::uint64_t first_type_hash_ = 0;
   const AgentDirectory* agents_;
   TopicDirectory* topics_;
   std::uint32_t self_;

@@ -19,6 +19,7 @@ Engine::Engine(const WorldConfig& world, PluginLoader& plugins, unsigned threads
       router_(world, database_, directory_, topics_, ChannelChains(world, plugins)), pool_(choose_thread_count(threads, world.agents.size())),
       ground_truth_(database_, world.collision_distance) {
   remote.resize(world.agents.size(), false);
+  ports_.reserve(world.agents.size());
   for (const BehaviorConfig& b : world.behaviors) models_.push_back(std::make_shared<const BehaviorModel>(b, world, plugins));
   for (std::size_t i = 0; i < world.agents.size(); ++i) {
     const AgentConfig& a = world.agents[i];
@@ -32,10 +33,10 @@ Engine::Engine(const WorldConfig& world, PluginLoader& plugins, unsigned threads
       }
     }
     const bool local_law = !a.controller.empty() && !remote[i] && a.simulated;
-    ports_.push_back(local_law ? std::make_unique<MailboxPort>(directory_, topics_, static_cast<std::uint32_t>(i), mailboxes_[i]) : nullptr);
-    control_laws_.push_back(local_law ? std::make_unique<ControlLawHost>(world, a, plugins, *ports_[i]) : nullptr);
+    ports_.emplace_back(directory_, topics_, static_cast<std::uint32_t>(i), mailboxes_[i]);
+    control_laws_.push_back(local_law ? std::make_unique<ControlLawHost>(world, a, plugins, ports_[i]) : nullptr);
     // Initialised here, not after the loop: what an agent allocates then lies next to its
-    // port and host in memory, and the step visits agents in this order. With 10,000 agents
+    // host in memory, and the step visits agents in this order. With 10,000 agents
     // that halves the cache misses of a control pass.
     if (control_laws_.back()) control_laws_.back()->init();
   }
@@ -65,7 +66,7 @@ void Engine::finish() {
 void Engine::control(std::size_t begin, std::size_t end, double t, std::uint64_t k) {
   for (std::size_t i = begin; i < end; ++i) {
     if (!control_laws_[i] || database_.frozen(i)) continue;
-    ports_[i]->accept();
+    ports_[i].accept();
     control_laws_[i]->control(t, k, database_.state(i), database_.command(i));
   }
 }

@@ -86,7 +86,10 @@ private:
   AgentDirectory directory_;
   TopicDirectory topics_;
   std::vector<Mailbox> mailboxes_;
-  std::vector<std::unique_ptr<MailboxPort>> ports_;
+  // One per agent, side by side: the control pass checks every agent's port for mail at
+  // every step, and a line of a dense array costs no cache miss of its own. Reserved for all
+  // agents before any is made, so the laws' references to them stay valid.
+  std::vector<MailboxPort> ports_;
   MessageRouter router_;
   std::vector<std::shared_ptr<const BehaviorModel>> models_;
   // Consecutive simulated agents of one behaviour, whose states and commands lie side by side

@@ -35,7 +35,6 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
-#include <optional>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -99,7 +98,7 @@ public:
     v_ = find(commands, "v");
     w_ = find(commands, "w");
     for (const auto& [key, value, id] : {std::tuple{"v", parameters_.v, v_}, std::tuple{"w", parameters_.w, w_}})
-      if (value != 0 && !id) {
+      if (value != 0 && id == absent) {
         std::string known;
         for (const std::string& c : commands) known += (known.empty() ? "" : ", ") + c;
         p.find(key)->fail(std::string(key) + " is not 0, but the behaviour '" + agent.behavior() + "' has no control command '" + key +
@@ -125,13 +124,13 @@ public:
       if (m.data.counter != expected) ++gaps_;
       expected = m.data.counter + 1;
     }
-    if (v_) step.command(ascari::CommandId{*v_}, parameters_.v);
-    if (w_) step.command(ascari::CommandId{*w_}, parameters_.w);
+    if (v_ != absent) step.command(ascari::CommandId{v_}, parameters_.v);
+    if (w_ != absent) step.command(ascari::CommandId{w_}, parameters_.w);
 
     if (broadcast_.due(step.time())) {
-      message_.x = x_ ? step.states()[*x_] : nan();
-      message_.y = y_ ? step.states()[*y_] : nan();
-      message_.theta = theta_ ? step.states()[*theta_] : nan();
+      message_.x = x_ != absent ? step.states()[x_] : nan();
+      message_.y = y_ != absent ? step.states()[y_] : nan();
+      message_.theta = theta_ != absent ? step.states()[theta_] : nan();
       message_.counter = sent_;
       channel_->send(message_);
       ++sent_;
@@ -140,10 +139,10 @@ public:
       agent_->metrics().set("beacons_heard", static_cast<double>(heard_));
       agent_->metrics().set("beacon_gaps", static_cast<double>(gaps_));
     }
-    if (sent_out_) step.command(ascari::CommandId{*sent_out_}, static_cast<double>(sent_));
-    if (heard_out_) step.command(ascari::CommandId{*heard_out_}, static_cast<double>(heard_));
-    if (heard_from_out_) step.command(ascari::CommandId{*heard_from_out_}, static_cast<double>(next_counter_.size()));
-    if (gaps_out_) step.command(ascari::CommandId{*gaps_out_}, static_cast<double>(gaps_));
+    if (sent_out_ != absent) step.command(ascari::CommandId{sent_out_}, static_cast<double>(sent_));
+    if (heard_out_ != absent) step.command(ascari::CommandId{heard_out_}, static_cast<double>(heard_));
+    if (heard_from_out_ != absent) step.command(ascari::CommandId{heard_from_out_}, static_cast<double>(next_counter_.size()));
+    if (gaps_out_ != absent) step.command(ascari::CommandId{gaps_out_}, static_cast<double>(gaps_));
   }
 
   void reset() override {
@@ -156,10 +155,12 @@ public:
   void destroy() override {}
 
 private:
-  static std::optional<std::uint32_t> find(const std::vector<std::string>& names, const char* name) {
+  // An index among states or commands; `absent` when there is none of that name. Not an
+  // optional: half the size, so that what control() reads at every step fits in two lines.
+  static constexpr std::uint32_t absent = std::numeric_limits<std::uint32_t>::max();
+  static std::uint32_t find(const std::vector<std::string>& names, const char* name) {
     const auto it = std::find(names.begin(), names.end(), name);
-    if (it == names.end()) return std::nullopt;
-    return static_cast<std::uint32_t>(it - names.begin());
+    return it == names.end() ? absent : static_cast<std::uint32_t>(it - names.begin());
   }
   static double nan() { return std::numeric_limits<double>::quiet_NaN(); }
 
@@ -175,13 +176,15 @@ private:
 
   std::unique_ptr<ascari::Transceiver<BeaconMessage>> channel_;
   ascari::Periodic broadcast_;
-  std::optional<std::uint32_t> v_, w_;
-  std::optional<std::uint32_t> sent_out_, heard_out_, heard_from_out_, gaps_out_;
+  std::uint32_t v_ = absent, w_ = absent;
+  std::uint32_t sent_out_ = absent, heard_out_ = absent, heard_from_out_ = absent, gaps_out_ = absent;
   std::uint64_t sent_ = 0, heard_ = 0, gaps_ = 0;
-  BeaconParameters parameters_;
-  // Read only when messages come or go.
+  // Here, not with the rest read when messages come or go: a quarter of the agents hear
+  // something at each step, and its data is then found with no miss before it.
   std::vector<std::pair<std::uint32_t, std::uint64_t>> next_counter_;  // (sender id, counter expected next), by id
-  std::optional<std::uint32_t> x_, y_, theta_;
+  BeaconParameters parameters_;
+  // Read only when messages go.
+  std::uint32_t x_ = absent, y_ = absent, theta_ = absent;
   ascari::AgentSetup* agent_ = nullptr;
   BeaconMessage message_;
 };
