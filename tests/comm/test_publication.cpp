@@ -93,3 +93,33 @@ TEST(Metrics, NamesAreCheckedWhereTheyAreReported) {
   ASSERT_EQ(m.values().size(), 1u);
   EXPECT_EQ(m.values()[0].second, 3);
 }
+
+// A watched value is read when the metrics are, in the order first reported, and an agent
+// process sends it when it changed, like a value set.
+TEST(Metrics, AWatchedValueIsReadWhenReported) {
+  Publisher law;
+  Metrics& metrics = law.metrics();
+  std::uint64_t sent = 0;
+  double error = 0.5;
+  metrics.set("goals", 1);
+  metrics.watch("sent", sent);
+  metrics.watch("error", error);
+  EXPECT_THROW(metrics.watch("not a name", sent), std::invalid_argument);
+  sent = 7;
+  ASSERT_EQ(metrics.values().size(), 3u);
+  EXPECT_EQ(metrics.values()[1], (std::pair<std::string, double>{"sent", 7}));
+  EXPECT_EQ(metrics.values()[2].second, 0.5);
+
+  PublicationTracker tracker;
+  wire::Publication p;
+  tracker.collect(law, p);
+  EXPECT_EQ(p.values.size(), 3u);
+  tracker.collect(law, p);
+  EXPECT_TRUE(p.values.empty()) << "nothing changed, nothing sent";
+  ++sent;
+  metrics.set("sent", 100);  // watched: the counter counts
+  tracker.collect(law, p);
+  ASSERT_EQ(p.values.size(), 1u);
+  EXPECT_EQ(p.values[0].name, "sent");
+  EXPECT_EQ(p.values[0].value, 8);
+}

@@ -66,7 +66,10 @@ TEST(PluginLoader, RefusesALibraryWithoutTheEntryPoint) {
 TEST(PluginLoader, RefusesAnAbiMismatch) {
   PluginLoader plugins = loader();
   const std::string e = error_of([&] { plugins.create<ControlLaw>("wrong_abi"); });
-  EXPECT_NE(e.find("was built for plugin ABI 1003, this ASCARI has ABI 3: rebuild it"), std::string::npos) << e;
+  const unsigned abi = ASCARI_PLUGIN_ABI_VERSION;
+  EXPECT_NE(e.find("was built for plugin ABI " + std::to_string(abi + 1000) + ", this ASCARI has ABI " + std::to_string(abi) + ": rebuild it"),
+            std::string::npos)
+      << e;
 }
 
 TEST(PluginLoader, RefusesTheWrongKind) {

@@ -157,8 +157,8 @@ TEST(Sweep, EmittedCommandsRunAnywhereAndAreCollected) {
   EXPECT_NE(again.err.find("4 runs (0 run now, 4 done before, 0 failed)"), std::string::npos) << again.err;
   rows = read_csv(out + "/results.csv");
   for (std::size_t k = 1; k < rows.size(); ++k) EXPECT_EQ(rows[k][status], "ok");
-  // No loss at p = 0: at its 10th broadcast (t = 0.9 s) each of the 10 has heard 9 x 9 messages.
-  EXPECT_EQ(std::stod(rows[1][heard]), 810);
+  // No loss at p = 0: by the end each of the 10 has heard the 10 broadcasts of the 9 others.
+  EXPECT_EQ(std::stod(rows[1][heard]), 900);
 }
 
 // One line per value of a second swept key: the paper's figures (a metric against the drop

@@ -1,6 +1,8 @@
 // ascari-server as a user runs it: exit codes, files it writes, determinism, SIGINT.
 #include "process.hpp"
 
+#include <ascari/plugin.hpp>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -27,7 +29,7 @@ std::string write_config(const std::string& name, const std::string& text) {
 TEST(ServerCli, VersionAndHelp) {
   const ProcessResult v = run({server, "--version"});
   EXPECT_EQ(v.exit_code, 0);
-  EXPECT_NE(v.out.find("ascari-server 0.1.0 (plugin ABI 3)"), std::string::npos) << v.out;
+  EXPECT_NE(v.out.find("ascari-server 0.1.0 (plugin ABI " + std::to_string(ASCARI_PLUGIN_ABI_VERSION) + ")"), std::string::npos) << v.out;
   const ProcessResult h = run({server, "--help"});
   EXPECT_EQ(h.exit_code, 0);
   for (const char* flag : {"--duration", "--rtf", "--seed", "--record", "--stats", "--threads", "--quiet", "--check", "--list-plugins"})

@@ -25,8 +25,8 @@
 // senders, and messages whose counter skipped a value (lost or reordered before them). When
 // the behaviour has control commands of these names, the counters are written there at every
 // control step, so that tests and records can see them: beacon_sent, beacon_heard,
-// beacon_heard_from, beacon_gaps. The counts as of each broadcast are also metrics of the run
-// (beacons_sent, beacons_heard, beacon_gaps in --stats).
+// beacon_heard_from, beacon_gaps. The counts are also metrics of the run (beacons_sent,
+// beacons_heard, beacon_gaps in --stats).
 #include <ascari/periodic.hpp>
 #include <ascari/transceiver.hpp>
 
@@ -109,7 +109,10 @@ public:
     heard_from_out_ = find(commands, "beacon_heard_from");
     gaps_out_ = find(commands, "beacon_gaps");
 
-    agent_ = &agent;
+    // Watched rather than set at each broadcast: reporting then costs nothing at the step.
+    agent.metrics().watch("beacons_sent", sent_);
+    agent.metrics().watch("beacons_heard", heard_);
+    agent.metrics().watch("beacon_gaps", gaps_);
     broadcast_ = ascari::Periodic(parameters_.period, parameters_.offset);
     channel_ = std::make_unique<ascari::Transceiver<BeaconMessage>>(agent, parameters_.topic);
     next_counter_.reserve(8);  // now, next to the rest of this agent in memory
@@ -134,10 +137,6 @@ public:
       message_.counter = sent_;
       channel_->send(message_);
       ++sent_;
-      // As of each broadcast: often enough for the run's statistics, rare enough to cost nothing.
-      agent_->metrics().set("beacons_sent", static_cast<double>(sent_));
-      agent_->metrics().set("beacons_heard", static_cast<double>(heard_));
-      agent_->metrics().set("beacon_gaps", static_cast<double>(gaps_));
     }
     if (sent_out_ != absent) step.command(ascari::CommandId{sent_out_}, static_cast<double>(sent_));
     if (heard_out_ != absent) step.command(ascari::CommandId{heard_out_}, static_cast<double>(heard_));
@@ -185,7 +184,6 @@ private:
   BeaconParameters parameters_;
   // Read only when messages go.
   std::uint32_t x_ = absent, y_ = absent, theta_ = absent;
-  ascari::AgentSetup* agent_ = nullptr;
   BeaconMessage message_;
 };
 
