@@ -131,4 +131,8 @@ ChannelChains::ChannelChains(const WorldConfig& world, PluginLoader& plugins) {
   for (const TopicChannelConfig& t : world.topic_communication) chains_.emplace_back(world, t.stages, t.topic, plugins);
 }
 
+bool ChannelChain::concurrent_senders() const {
+  return std::all_of(stages_.begin(), stages_.end(), [](const PluginObject<FilterModule>& s) { return s->concurrent_senders(); });
+}
+
 }  // namespace ascari

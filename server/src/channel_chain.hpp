@@ -22,6 +22,8 @@ public:
 
   std::size_t size() const { return stages_.size(); }
   FilterModule& stage(std::size_t k) { return *stages_[k]; }
+  // Every stage may forward messages of different senders at once (FilterModule::concurrent_senders()).
+  bool concurrent_senders() const;
   // What `set`, errors and statistics call stage k: its `name` in the config, or its plugin's.
   const std::string& name(std::size_t k) const { return names_[k]; }
   const std::string& plugin(std::size_t k) const { return plugins_[k]; }

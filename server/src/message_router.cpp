@@ -86,11 +86,14 @@ MessageRouter::Chain& MessageRouter::chain_of(std::uint32_t topic) {
   return chains_[chain_by_topic_[topic]];
 }
 
-void MessageRouter::fail(const std::exception& e, std::uint64_t step) const {
-  const auto [c, k] = running_;
+std::string MessageRouter::failure_text(std::size_t c, std::size_t k, std::uint64_t step, const char* what) const {
   const ChannelChain& chain = chains_[c].stages;
-  throw ChannelError("channel '" + chain.name(k) + "' (stage " + std::to_string(k + 1) + " of " + chain.label() + ") failed at step " +
-                     std::to_string(step) + ": " + e.what());
+  return "channel '" + chain.name(k) + "' (stage " + std::to_string(k + 1) + " of " + chain.label() + ") failed at step " +
+         std::to_string(step) + ": " + what;
+}
+
+void MessageRouter::fail(const std::exception& e, std::uint64_t step) const {
+  throw ChannelError(failure_text(running_.first, running_.second, step, e.what()));
 }
 
 void MessageRouter::Schedule::add(std::uint64_t step, Pending p) {
@@ -181,121 +184,192 @@ Reception MessageRouter::reception(AgentId sender, AgentId receiver, double rssi
 
 void MessageRouter::route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step,
                           double sent_at) {
+  if (!prepare_route(mailboxes, database, sent_step, sent_at)) return;
+  evaluate(0, 0, senders_to_evaluate());
+  commit_route(mailboxes);
+}
+
+bool MessageRouter::prepare_route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step,
+                                  double sent_at, unsigned workers) {
+  routing_step_ = sent_step;
+  routing_time_ = sent_at;
+  evaluations_.clear();
+  first_evaluation_.clear();
+  sending_.clear();
   try {
     for (std::size_t c = 0; c < chains_.size(); ++c) {
       running_ = {c, 0};
       chains_[c].senders.clear();
       chains_[c].stages.apply_changes(sent_at);
     }
-    sending_.clear();
     for (std::size_t i = 0; i < mailboxes.size(); ++i) {
       if (mailboxes[i].outbox.empty()) continue;
-      sending_.push_back(static_cast<AgentId>(i));
-      for (const OutgoingMessage& message : mailboxes[i].outbox) {
-        std::vector<AgentId>& senders = chain_of(message.topic).senders;
-        if (senders.empty() || senders.back() != i) senders.push_back(static_cast<AgentId>(i));
+      const auto sender = static_cast<AgentId>(i);
+      sending_.push_back(sender);
+      first_evaluation_.push_back(static_cast<std::uint32_t>(evaluations_.size()));
+      for (OutgoingMessage& message : mailboxes[i].outbox) {
+        Chain& chain = chain_of(message.topic);
+        if (chain.senders.empty() || chain.senders.back() != sender) chain.senders.push_back(sender);
+        Evaluation& e = evaluations_.emplace_back();
+        e.out = &message;
+        e.sender = sender;
+        e.chain = &chain;
+        e.id = next_id_++;
+        e.topic = topic_name(message.topic);
+        e.type = type_name(message.type_hash);
       }
     }
-    if (sending_.empty()) return;
+    first_evaluation_.push_back(static_cast<std::uint32_t>(evaluations_.size()));
+    if (sending_.empty()) return false;
+    concurrent_ = true;
     for (std::size_t c = 0; c < chains_.size(); ++c) {
       running_.first = c;
-      if (!chains_[c].senders.empty()) update_filters(chains_[c], database);
-    }
-    for (AgentId i : sending_) {
-      for (OutgoingMessage& message : mailboxes[i].outbox) route_one(chain_of(message.topic), message, i, sent_step, sent_at);
-      mailboxes[i].outbox.clear();
+      if (chains_[c].senders.empty()) continue;
+      update_filters(chains_[c], database);
+      concurrent_ = concurrent_ && chains_[c].stages.concurrent_senders();
     }
   } catch (const std::exception& e) {
     fail(e, sent_step);
   }
+  scratch_.resize(std::max<std::size_t>(scratch_.size(), workers));
+  for (WorkerScratch& w : scratch_) w.candidates.clear();
+  return true;
 }
 
-void MessageRouter::route_one(Chain& chain, OutgoingMessage& out, AgentId sender, std::uint64_t sent_step, double sent_at) {
-  ++stats_.sent;
-  stats_.agents[sender].sent += 1;
-  stats_.agents[sender].bytes_sent += out.bytes.size();
-  stats_.bytes_sent += out.bytes.size();
-  const std::shared_ptr<SharedMessage> stored = store(out, sender, sent_step, sent_at);
-  const MessageInfo info{next_id_++,  sender, out.broadcast, topic_name(out.topic), type_name(out.type_hash), stored->bytes,
-                         sent_at, sent_step};
-  if (keep_events_)
-    events_.push_back({MessageEvent::Kind::sent, info.id, sender, sender, info.topic, info.type_name, info.bytes.size(), sent_step, sent_step, -1,
-                       {}, {}});
+void MessageRouter::evaluate(unsigned worker, std::size_t begin, std::size_t end) {
+  std::vector<Candidate>& candidates = scratch_[worker].candidates;
+  for (std::size_t m = first_evaluation_[begin]; m < first_evaluation_[end]; ++m) {
+    Evaluation& e = evaluations_[m];
+    e.worker = worker;
+    e.first = static_cast<std::uint32_t>(candidates.size());
+    std::size_t stage = 0;
+    try {
+      evaluate_one(e, candidates, stage);
+    } catch (const std::exception& x) {
+      // Recorded, not thrown: commit_route() counts what came before it, then reports it.
+      e.error = failure_text(static_cast<std::size_t>(e.chain - chains_.data()), stage, routing_step_, x.what());
+      return;
+    }
+    e.count = static_cast<std::uint32_t>(candidates.size() - e.first);
+  }
+}
+
+std::string_view MessageRouter::kept_reason(unsigned worker, std::string_view reason) {
+  // A stage's reason need only be valid while it is called: kept here until the run ends,
+  // once per worker and text (a stage has a handful).
+  std::deque<std::string>& kept = scratch_[worker].reasons;
+  for (const std::string& r : kept)
+    if (r == reason) return r;
+  return kept.emplace_back(reason);
+}
+
+void MessageRouter::evaluate_one(Evaluation& e, std::vector<Candidate>& candidates, std::size_t& k) {
+  const OutgoingMessage& out = *e.out;
+  Chain& chain = *e.chain;
+  ChannelChain& stages = chain.stages;
+  const AgentId sender = e.sender;
+  const MessageInfo info{e.id, sender, out.broadcast, e.topic, e.type, out.bytes, routing_time_, routing_step_};
+  const std::size_t first = candidates.size();
+  const std::size_t n = views_.size();
+  const bool from_real = !real_.empty() && real_[sender];
 
   // Who is asked: a broadcast reaches whom the whole filter lets hear the sender (the others
   // are not drops); a directed message to an agent the filter excludes is a drop by the stage
   // that excluded it.
-  candidates_.clear();
-  ChannelChain& stages = chain.stages;
-  running_.first = static_cast<std::size_t>(&chain - chains_.data());
-  const std::size_t n = views_.size();
-  const bool from_real = !real_.empty() && real_[sender];
   if (out.broadcast) {
     if (stages.size() == 0 || chain.tables.back().hears_everyone(sender)) {
       for (AgentId r = 0; r < n; ++r)
-        if (r != sender) candidates_.push_back({r, true, 0.0, 0.0, nan});
+        if (r != sender && !(from_real && real_[r])) candidates.push_back({r, true, 0.0, 0.0, nan});
     } else {
       for (AgentId r : chain.tables.back().receivers(sender))
-        if (r != sender) candidates_.push_back({r, true, 0.0, 0.0, nan});
+        if (r != sender && !(from_real && real_[r])) candidates.push_back({r, true, 0.0, 0.0, nan});
     }
-    if (from_real) std::erase_if(candidates_, [&](const Candidate& c) { return real_[c.receiver] != 0; });
   } else {
     for (AgentId r : out.to) {
       if (r >= n) continue;  // to a world plugin: it hears every message on its topics anyway
       if (from_real && real_[r]) continue;
       std::size_t excluded_by = stages.size();
-      for (std::size_t k = 0; k < stages.size() && excluded_by == stages.size(); ++k)
-        if (!chain.tables[k].allows(sender, r)) excluded_by = k;
+      for (std::size_t s = 0; s < stages.size() && excluded_by == stages.size(); ++s)
+        if (!chain.tables[s].allows(sender, r)) excluded_by = s;
       if (excluded_by < stages.size()) {
-        drop(chain, info, r, excluded_by, "filtered");
+        candidates.push_back({r, false, 0.0, 0.0, nan, true, static_cast<std::uint32_t>(excluded_by), "filtered"});
       } else {
-        candidates_.push_back({r, true, 0.0, 0.0, nan});
+        candidates.push_back({r, true, 0.0, 0.0, nan});
       }
     }
   }
+  const std::span<Candidate> mine = std::span(candidates).subspan(first);
 
   // Every stage sees the message enter, even when nobody is left to hear it (a sender still
   // transmits); Verdict::delay() and attenuation() are always what accumulated so far along
   // the chain, for the whole message in receive() and for the receiver in forward().
   Verdict verdict;
-  std::size_t alive = candidates_.size();
   double message_delay = 0, message_attenuation = 0;
-  for (std::size_t k = 0; k < stages.size(); ++k) {
-    running_.second = k;
+  for (k = 0; k < stages.size(); ++k) {
     verdict.reset(message_delay, message_attenuation);
     stages.stage(k).receive(info, verdict);
     if (verdict.dropped()) {
-      for (const Candidate& c : candidates_)
-        if (c.alive) drop(chain, info, c.receiver, k, verdict.reason());
-      alive = 0;
+      const std::string_view reason = kept_reason(e.worker, verdict.reason());
+      for (Candidate& c : mine)
+        if (c.alive) c = {c.receiver, false, c.delay, c.attenuation, Reception::unknown, false, static_cast<std::uint32_t>(k), reason};
       break;
     }
     message_delay = verdict.delay();
     message_attenuation = verdict.attenuation();
     if (!std::isnan(verdict.rssi()))  // an RSSI for the whole message: every receiver's
-      for (Candidate& c : candidates_) c.rssi = verdict.rssi();
-    for (Candidate& c : candidates_) {
+      for (Candidate& c : mine) c.rssi = verdict.rssi();
+    for (Candidate& c : mine) {
       if (!c.alive) continue;
       verdict.reset(message_delay + c.delay, message_attenuation + c.attenuation, c.rssi);
       stages.stage(k).forward(info, c.receiver, verdict);
+      c.rssi = verdict.rssi();
       if (verdict.dropped()) {
         c.alive = false;
-        --alive;
-        drop(chain, info, c.receiver, k, verdict.reason(), verdict.rssi());
+        c.dropped_by = static_cast<std::uint32_t>(k);
+        c.reason = kept_reason(e.worker, verdict.reason());
       } else {
         c.delay = verdict.delay() - message_delay;
         c.attenuation = verdict.attenuation() - message_attenuation;
-        c.rssi = verdict.rssi();
       }
     }
   }
-  if (alive == 0) return;
+  e.message_delay = message_delay;
+}
+
+void MessageRouter::commit_route(std::vector<Mailbox>& mailboxes) {
+  for (const Evaluation& e : evaluations_) {
+    if (!e.error.empty()) throw ChannelError(e.error);
+    commit_one(e, std::span<const Candidate>(scratch_[e.worker].candidates).subspan(e.first, e.count));
+  }
+  for (AgentId i : sending_) mailboxes[i].outbox.clear();
+}
+
+// In the order the serial chain met them: the sent event, the filter's drops, each stage's drops
+// receiver after receiver, then the deliveries scheduled.
+void MessageRouter::commit_one(const Evaluation& e, std::span<const Candidate> candidates) {
+  OutgoingMessage& out = *e.out;
+  const AgentId sender = e.sender;
+  ++stats_.sent;
+  stats_.agents[sender].sent += 1;
+  stats_.agents[sender].bytes_sent += out.bytes.size();
+  stats_.bytes_sent += out.bytes.size();
+  const std::shared_ptr<SharedMessage> stored = store(out, sender, routing_step_, routing_time_);
+  const MessageInfo info{e.id, sender, out.broadcast, e.topic, e.type, stored->bytes, routing_time_, routing_step_};
+  if (keep_events_)
+    events_.push_back({MessageEvent::Kind::sent, info.id, sender, sender, info.topic, info.type_name, info.bytes.size(), routing_step_,
+                       routing_step_, -1, {}, {}});
+  const Chain& chain = *e.chain;
+  for (const Candidate& c : candidates)
+    if (c.filtered) drop(chain, info, c.receiver, c.dropped_by, c.reason);
+  for (std::size_t k = 0; k < chain.stages.size(); ++k)
+    for (const Candidate& c : candidates)
+      if (!c.alive && !c.filtered && c.dropped_by == k) drop(chain, info, c.receiver, k, c.reason, c.rssi);
   const double dt = world_->time_step;
-  for (const Candidate& c : candidates_) {
+  for (const Candidate& c : candidates) {
     if (!c.alive) continue;
-    const double total = c.delay + message_delay;
+    const double total = c.delay + e.message_delay;
     const auto steps = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(std::max(0.0, total) / dt)));
-    schedule_.add(sent_step + steps, {c.receiver, stored, info.id, reception(sender, c.receiver, c.rssi)});
+    schedule_.add(routing_step_ + steps, {c.receiver, stored, info.id, reception(sender, c.receiver, c.rssi)});
     ++stats_.in_flight;
   }
 }

@@ -88,6 +88,20 @@ public:
 
   // After step k's control laws ran and the world was integrated: route every outbox.
   void route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step, double sent_at);
+  // route() in three parts, for a caller with threads. prepare_route() takes the outboxes and
+  // updates the filters; then evaluate() passes the messages of the step's senders [begin,
+  // end) of [0, senders_to_evaluate()) through the stages, in any split, on several threads
+  // at once (workers 0 .. workers - 1) when evaluation_is_concurrent(); commit_route() then
+  // counts, traces and schedules everything in sending order, so the result does not depend on
+  // the split. prepare_route() returns false when nothing was sent (then nothing else is due).
+  bool prepare_route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step, double sent_at,
+                     unsigned workers = 1);
+  std::size_t senders_to_evaluate() const { return sending_.size(); }
+  // Every stage of the chains in use says its receive() and forward() may run for different
+  // senders at once (FilterModule::concurrent_senders()).
+  bool evaluation_is_concurrent() const { return concurrent_; }
+  void evaluate(unsigned worker, std::size_t begin, std::size_t end);
+  void commit_route(std::vector<Mailbox>& mailboxes);
   // Every agent as channels see them, at the database's step (for world plugins); valid until
   // the states change.
   AgentStates states_now(const StateDatabase& database);
@@ -133,6 +147,9 @@ private:
     double delay;
     double attenuation;  // dB
     double rssi;         // dBm, NaN until a stage sets it
+    bool filtered = false;   // a directed message's receiver that a filter excluded
+    std::uint32_t dropped_by = 0;  // when not alive: the stage
+    std::string_view reason = {};
   };
 
 
@@ -158,11 +175,29 @@ private:
     std::vector<AgentId> senders;     // the step's, on this chain's topics
     std::size_t first_stage;          // where its stages are in MessageStats::stages
   };
+  // What the stages made of one message, in sending order; its candidates are in the buffer
+  // of the worker that evaluated it.
+  struct Evaluation {
+    OutgoingMessage* out = nullptr;
+    AgentId sender = 0;
+    Chain* chain = nullptr;
+    std::uint64_t id = 0;
+    std::string_view topic, type;
+    unsigned worker = 0;
+    std::uint32_t first = 0, count = 0;  // in scratch_[worker].candidates
+    double message_delay = 0;
+    std::string error;  // a stage failed: the ChannelError's text (nothing after it was evaluated)
+  };
 
   void update_filters(Chain& chain, const StateDatabase& database);
-  void route_one(Chain& chain, OutgoingMessage& message, AgentId sender, std::uint64_t sent_step, double sent_at);
+  // The stages' verdicts on one message, into `e` and `candidates`; throws what a stage threw,
+  // with the stage in `stage`.
+  void evaluate_one(Evaluation& e, std::vector<Candidate>& candidates, std::size_t& stage);
+  std::string_view kept_reason(unsigned worker, std::string_view reason);
+  void commit_one(const Evaluation& e, std::span<const Candidate> candidates);
   void drop(const Chain& chain, const MessageInfo& message, AgentId receiver, std::size_t stage, std::string_view reason,
             double rssi = Reception::unknown);
+  std::string failure_text(std::size_t chain, std::size_t stage, std::uint64_t step, const char* what) const;
   Chain& chain_of(std::uint32_t topic);
   // A stage's exception as a ChannelError naming the stage and the step.
   [[noreturn]] void fail(const std::exception& e, std::uint64_t step) const;
@@ -198,7 +233,18 @@ private:
   std::vector<std::uint32_t> first_due_;  // per agent + 1: where its messages start in due order
   std::vector<std::uint32_t> order_;      // indices into due_, receiver after receiver
   std::vector<AgentId> receivers_;        // whose inbox the last delivery set
-  std::vector<Candidate> candidates_;
+  // What each worker writes while evaluating, a cache line of its own: workers writing
+  // next to each other would slow each other down.
+  struct alignas(64) WorkerScratch {
+    std::vector<Candidate> candidates;
+    std::deque<std::string> reasons;  // the drop reasons it met (a deque: they stay where they are)
+  };
+  std::vector<WorkerScratch> scratch_;  // per worker
+  std::vector<Evaluation> evaluations_;             // the step's messages, in sending order
+  std::vector<std::uint32_t> first_evaluation_;     // per entry of sending_ (and one past): its first message there
+  std::uint64_t routing_step_ = 0;
+  double routing_time_ = 0;
+  bool concurrent_ = false;
   std::vector<std::shared_ptr<SharedMessage>> messages_;  // every message object, in use or not
   std::size_t reuse_from_ = 0;                             // where store() looks for a free object next
   std::vector<std::string_view> topic_names_;              // by topic id, from the directory

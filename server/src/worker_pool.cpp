@@ -1,6 +1,7 @@
 #include "worker_pool.hpp"
 
 #include <algorithm>
+#include <limits>
 
 namespace ascari {
 
@@ -10,13 +11,17 @@ constexpr int spin_rounds = 4000;
 // a slow thread, few enough that taking one costs nothing.
 constexpr std::size_t chunks_per_thread = 8, batch = 64;
 
+void pause() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
 template <class T, class Done>
 void spin_then_wait(const std::atomic<T>& value, T seen, Done done) {
   for (int k = 0; k < spin_rounds; ++k) {
     if (done()) return;
-#if defined(__x86_64__) || defined(__i386__)
-    __builtin_ia32_pause();
-#endif
+    pause();
   }
   while (!done()) value.wait(seen, std::memory_order_acquire);
 }
@@ -97,6 +102,45 @@ void WorkerPool::run_side_by_side(const std::function<void()>& first, const std:
       [&](unsigned worker, std::size_t, std::size_t) {
         if (worker == 0) first();
         if (worker == 1) second();
+      },
+      size(), false);
+}
+
+void WorkerPool::run_side_by_side_then(const std::function<void()>& first, const std::function<void()>& second,
+                                       const std::function<std::size_t()>& count, const Task& task) {
+  if (threads_.empty()) {
+    first();
+    second();
+    if (const std::size_t n = count()) task(0, 0, n);
+    return;
+  }
+  constexpr std::size_t unknown = std::numeric_limits<std::size_t>::max();
+  std::atomic<std::size_t> total{unknown}, next{0};
+  std::size_t chunk = 1;  // written before total is published, read after
+  const auto publish = [&](std::size_t n) {
+    chunk = std::max<std::size_t>(1, (n + chunks_per_thread * size() - 1) / (chunks_per_thread * size()));
+    total.store(n, std::memory_order_release);
+  };
+  start(
+      [&](unsigned worker, std::size_t, std::size_t) {
+        if (worker == 0) {
+          try {
+            first();
+            publish(count());
+          } catch (...) {
+            publish(0);  // the others stop waiting
+            throw;
+          }
+        } else if (worker == 1) {
+          second();
+        }
+        // Spinning, not sleeping: first() is work of this step, and waking from a sleep would
+        // cost a good part of the task.
+        std::size_t n = total.load(std::memory_order_acquire);
+        for (; n == unknown; n = total.load(std::memory_order_acquire)) pause();
+        for (std::size_t begin = next.fetch_add(chunk, std::memory_order_relaxed); begin < n;
+             begin = next.fetch_add(chunk, std::memory_order_relaxed))
+          task(worker, begin, std::min(n, begin + chunk));
       },
       size(), false);
 }

@@ -30,6 +30,12 @@ public:
   // thread, one after the other, and second not at all when first throws. Rethrows first's
   // exception before second's.
   void run_side_by_side(const std::function<void()>& first, const std::function<void()>& second);
+  // run_side_by_side(first, second), then task over [0, count()) in chunks on every thread,
+  // each joining as soon as it is free: a thread done with `second` does not sleep while
+  // `first` finishes. count() is asked once, after first; 0 skips the task. With one thread,
+  // all in that order; when first throws, nothing runs after it and its exception is rethrown.
+  void run_side_by_side_then(const std::function<void()>& first, const std::function<void()>& second,
+                             const std::function<std::size_t()>& count, const Task& task);
 
 private:
   struct Failure {

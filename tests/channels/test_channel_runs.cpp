@@ -277,6 +277,52 @@ TEST(ChannelRuns, ParameterErrorsInTheConfigNameTheirPlace) {
 // The per-message events agree with the statistics, message by message: each sent message
 // is one `sent` event, each pair offered to a receiver ends delivered or dropped exactly once,
 // a delivery comes at least one step after its sending, and a drop names its stage and reason.
+// Stages that allow it (range, radio, drop, delay) see a step's senders on several threads at
+// once: every event, in the same order, and every count are those of one thread.
+TEST(ChannelRuns, EveryEventIsTheSameOnOneAndThreeThreads) {
+  const WorldConfig world = parse_world(beacon_world(R"(
+  - plugin: range
+  - plugin: radio
+    shadowing: 6
+    exponent: 3.5
+    noise_floor: -80
+    sensitivity: -75
+  - plugin: drop
+    probability: 0.2
+  - plugin: delay
+    mean: 0.03
+    jitter: 0.02
+)",
+                                                     "", 200),
+                                        "threads.yaml", {});
+  const auto events_of = [&](unsigned threads) {
+    PluginLoader p = plugins();
+    Engine engine(world, p, threads);
+    engine.keep_message_events(true);
+    std::vector<std::string> lines;
+    for (int k = 0; k < 60; ++k) {
+      engine.step();
+      for (const MessageEvent& e : engine.message_events())
+        lines.push_back(fmt::format("{} {} {}>{} {}B sent {} at {} stage {} '{}' dx {} dy {} rssi {}", static_cast<int>(e.kind), e.message,
+                                    e.sender, e.receiver, e.bytes, e.sent_step, e.step, e.stage, e.reason, e.reception.dx,
+                                    e.reception.dy, e.reception.rssi));
+    }
+    const MessageStats& s = engine.message_stats();
+    lines.push_back(fmt::format("sent {} delivered {} dropped {} in flight {}", s.sent, s.delivered, s.dropped, s.in_flight));
+    for (const StageStats& st : s.stages)
+      for (const auto& [reason, count] : st.reasons) lines.push_back(fmt::format("{}: {} {}", st.plugin, reason, count));
+    return lines;
+  };
+  const std::vector<std::string> one = events_of(1), three = events_of(3);
+  ASSERT_GT(one.size(), 20000u);  // 200 senders a step, each heard by tens
+  EXPECT_NE(std::find_if(one.begin(), one.end(), [](const std::string& l) { return l.find("'packet error'") != std::string::npos; }),
+            one.end());
+  EXPECT_NE(std::find_if(one.begin(), one.end(), [](const std::string& l) { return l.find("'random loss'") != std::string::npos; }),
+            one.end());
+  ASSERT_EQ(three.size(), one.size());
+  for (std::size_t k = 0; k < one.size(); ++k) ASSERT_EQ(three[k], one[k]) << "event " << k;
+}
+
 TEST(ChannelRuns, MessageEventsAccountForEveryMessageAndPair) {
   const WorldConfig world =
       parse_world(beacon_world("  - plugin: range\n  - plugin: drop\n    probability: 0.3\n  - plugin: delay\n    mean: 0.03\n    jitter: 0.02\n"),

@@ -297,3 +297,25 @@ TEST(ChannelFailures, AFailingStageNamesItselfItsChainAndTheStep) {
   EXPECT_EQ(k, 30) << "the first step whose messages reach it";
   EXPECT_EQ(error, "channel 'throwing_channel' (stage 2 of COMMUNICATION: telemetry) failed at step 30: the channel model broke");
 }
+
+// On several threads, the same error, after the same messages were counted.
+TEST(ChannelFailures, AFailingStageOnThreadsIsReportedAsOnOne) {
+  const WorldConfig world = parse_world(
+      teams("    telemetry:\n    - plugin: ideal\n    - {plugin: throwing_channel, at_step: 30, concurrent: 1}\n"), "topics.yaml", {});
+  const auto failure = [&](unsigned threads) {
+    PluginLoader p = plugins();
+    Engine engine(world, p, threads);
+    int k = 0;
+    try {
+      for (; k < 100; ++k) engine.step();
+    } catch (const ChannelError& e) {
+      const MessageStats& s = engine.message_stats();
+      return std::to_string(k) + ": " + e.what() + " (" + std::to_string(s.sent) + " sent, " + std::to_string(s.delivered) + " delivered)";
+    }
+    return std::string("no error");
+  };
+  const std::string one = failure(1);
+  EXPECT_EQ(one.rfind("30: channel 'throwing_channel' (stage 2 of COMMUNICATION: telemetry) failed at step 30: the channel model broke", 0), 0u)
+      << one;
+  EXPECT_EQ(failure(3), one);
+}

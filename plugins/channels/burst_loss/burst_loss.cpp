@@ -53,7 +53,7 @@ public:
 
   void init(const ascari::ChannelSetup& setup) override {
     change(setup.parameters);
-    random_ = ascari::LinkRandom(setup.seed);
+    random_ = ascari::LinkRandom(setup.seed, setup.agents);
   }
   // Links keep their state (good or bad) across a change.
   void change(const ascari::Parameters& changed) override {

@@ -60,13 +60,15 @@ public:
 
   void init(const ascari::ChannelSetup& setup) override {
     change(setup.parameters);
-    random_ = ascari::LinkRandom(setup.seed);
+    random_ = ascari::LinkRandom(setup.seed, setup.agents);
   }
   void change(const ascari::Parameters& changed) override {
     parameters_.mean = non_negative_seconds(changed, "mean", parameters_.mean);
     parameters_.jitter = non_negative_seconds(changed, "jitter", parameters_.jitter);
   }
 
+  // Draws from per-sender rows made in init(), parameters only read.
+  bool concurrent_senders() const override { return true; }
   void forward(const ascari::MessageInfo& message, ascari::AgentId receiver, ascari::Verdict& verdict) override {
     if (parameters_.jitter == 0.0) {
       verdict.delay(parameters_.mean);

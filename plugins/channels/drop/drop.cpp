@@ -38,12 +38,14 @@ public:
 
   void init(const ascari::ChannelSetup& setup) override {
     change(setup.parameters);
-    random_ = ascari::LinkRandom(setup.seed);
+    random_ = ascari::LinkRandom(setup.seed, setup.agents);
   }
   void change(const ascari::Parameters& changed) override {
     parameters_.probability = changed.number_in("probability", parameters_.probability, 0.0, 1.0);
   }
 
+  // Draws from per-sender rows made in init(), parameters only read.
+  bool concurrent_senders() const override { return true; }
   void forward(const ascari::MessageInfo& message, ascari::AgentId receiver, ascari::Verdict& verdict) override {
     if (parameters_.probability <= 0.0) return;
     // Always draw (also for probability 1) so that a link's stream position is simply the

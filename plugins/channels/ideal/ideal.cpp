@@ -15,6 +15,7 @@ public:
     return {"ideal", "1.0", "Lets every message through unchanged: the reference channel (no parameters).", {}};
   }
   // The defaults of FilterModule (restrict nobody, never drop, never delay) are the ideal channel.
+  bool concurrent_senders() const override { return true; }  // nothing to share
 };
 
 }  // namespace

@@ -243,6 +243,9 @@ public:
     }
   }
 
+  // Blocking walls are found in updateFilter(); forward() then does nothing. Weakening ones
+  // are counted in forward() with the grid's look-up marks, which are shared.
+  bool concurrent_senders() const override { return !wall_loss_; }
   void forward(const ascari::MessageInfo& message, AgentId receiver, ascari::Verdict& verdict) override {
     if (!wall_loss_ || !built_ || message.sender >= agents_.size() || receiver >= agents_.size()) return;
     if (!placed(message.sender) || !placed(receiver)) return;

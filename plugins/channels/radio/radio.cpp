@@ -83,7 +83,7 @@ public:
 
   void init(const ascari::ChannelSetup& setup) override {
     change(setup.parameters);
-    random_ = ascari::LinkRandom(setup.seed);
+    random_ = ascari::LinkRandom(setup.seed, setup.agents);
   }
   // Takes the parameters given over the current ones (the defaults, from init()), all or
   // none: a bad value fails and leaves the stage as it was. Links keep their random streams.
@@ -115,6 +115,8 @@ public:
   // Only the positions: which links pass depends on each message's draw and size.
   void updateFilter(const ascari::AgentStates& states, ascari::FilterTable&) override { agents_ = states.agents; }
 
+  // Draws from per-sender rows made in init(), parameters only read.
+  bool concurrent_senders() const override { return true; }
   void forward(const ascari::MessageInfo& message, ascari::AgentId receiver, ascari::Verdict& verdict) override {
     // Always three draws, so that a link's stream position is simply its number of messages.
     const auto [u1, u2, u3] = random_.uniforms<3>(message.sender, receiver);

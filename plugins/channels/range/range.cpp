@@ -302,6 +302,9 @@ public:
     reserve(setup.agents);
   }
 
+  // Decides everything in updateFilter(): its receive() and forward() are the defaults, no-ops.
+  bool concurrent_senders() const override { return true; }
+
   void updateFilter(const ascari::AgentStates& states, ascari::FilterTable& table) override {
     const std::span<const ascari::AgentView> agents = states.agents;
     const std::size_t n = agents.size();

@@ -184,6 +184,7 @@ struct MessageInfo {
 // every receiver of the message; rssi() reads NaN there (it is a receiver's).
 class Verdict {
 public:
+  // `reason` need only be valid during the call (it is copied).
   void drop(std::string_view reason) {
     dropped_ = true;
     reason_ = reason;
@@ -252,6 +253,13 @@ public:
   virtual void receive(const MessageInfo& /*message*/, Verdict& /*verdict*/) {}
   // Once per message and receiver reaching this stage.
   virtual void forward(const MessageInfo& /*message*/, AgentId /*receiver*/, Verdict& /*verdict*/) {}
+  // Whether receive() and forward() may be called on several threads at once for messages of
+  // different senders (one sender's messages still come one after the other, in order, on one
+  // thread at a time). Say so only when those calls touch nothing that another sender's would:
+  // read-only state, per-sender rows made before the step (LinkRandom sized for the agents).
+  // When every stage of a chain says so, the server spreads a step's senders over its threads;
+  // the results are the same whatever the thread count. Asked at every step, after change().
+  virtual bool concurrent_senders() const { return false; }
 };
 
 }  // namespace ascari

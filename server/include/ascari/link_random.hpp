@@ -5,7 +5,6 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <limits>
 #include <vector>
 
 namespace ascari {
@@ -17,10 +16,12 @@ using AgentId = std::uint32_t;
 // process layout. Sixteen bytes of state per link that was ever used, kept per sender in a
 // row sorted by receiver: a broadcast's receivers come in ascending order, so its look-ups
 // walk one short row instead of visiting a node per link scattered over a hash map. Rows are
-// indexed by sender id (agent ids are the world's indices, dense from 0). Not thread-safe.
+// indexed by sender id (agent ids are the world's indices, dense from 0). Draws for different
+// senders may run on different threads at once when their rows were made beforehand: those of
+// senders below `agents` (ChannelSetup::agents) are made by the constructor.
 class LinkRandom {
 public:
-  explicit LinkRandom(std::uint64_t seed = 0) : seed_(seed) {}
+  explicit LinkRandom(std::uint64_t seed = 0, std::size_t agents = 0) : seed_(seed), rows_(agents) {}
   // Uniform in [0, 1).
   double uniform(AgentId sender, AgentId receiver) { return uniforms<1>(sender, receiver)[0]; }
   double uniform(AgentId sender, AgentId receiver, double a, double b) { return a + (b - a) * uniform(sender, receiver); }
@@ -44,26 +45,34 @@ private:
     std::uint64_t draws;  // how many the link has had
   };
 
-  // The link's entry. Looked for first where the last link found was: the same link drawn
-  // again, or a broadcast's next receiver, usually the next entry of the row.
+  // Per sender, sorted by receiver, with where its last link found is: its own, so that
+  // senders' look-ups touch only their own rows.
+  struct Row {
+    std::vector<Link> links;
+    std::size_t last = 0;
+  };
+
+  // The link's entry. Looked for first where the sender's last link found was: the same link
+  // drawn again, or a broadcast's next receiver, usually the next entry of the row.
   Link& find(AgentId sender, AgentId receiver) {
-    if (sender == last_sender_) {
-      std::vector<Link>& row = rows_[sender];
-      if (row[last_].receiver == receiver) return row[last_];
-      if (last_ + 1 < row.size() && row[last_ + 1].receiver == receiver) return row[++last_];
+    if (sender < rows_.size()) {
+      Row& row = rows_[sender];
+      if (row.last < row.links.size()) {
+        if (row.links[row.last].receiver == receiver) return row.links[row.last];
+        if (row.last + 1 < row.links.size() && row.links[row.last + 1].receiver == receiver) return row.links[++row.last];
+      }
     }
     return search(sender, receiver);
   }
   // The link's entry anywhere in its row, made on its first draw.
   Link& search(AgentId sender, AgentId receiver) {
     if (sender >= rows_.size()) rows_.resize(static_cast<std::size_t>(sender) + 1);
-    std::vector<Link>& row = rows_[sender];
-    const std::size_t from = sender == last_sender_ && row[last_].receiver < receiver ? last_ : 0;
-    auto at = std::lower_bound(row.begin() + static_cast<std::ptrdiff_t>(from), row.end(), receiver,
+    Row& row = rows_[sender];
+    const std::size_t from = row.last < row.links.size() && row.links[row.last].receiver < receiver ? row.last : 0;
+    auto at = std::lower_bound(row.links.begin() + static_cast<std::ptrdiff_t>(from), row.links.end(), receiver,
                                [](const Link& l, AgentId r) { return l.receiver < r; });
-    if (at == row.end() || at->receiver != receiver) at = row.insert(at, Link{receiver, 0});
-    last_sender_ = sender;
-    last_ = static_cast<std::size_t>(at - row.begin());
+    if (at == row.links.end() || at->receiver != receiver) at = row.links.insert(at, Link{receiver, 0});
+    row.last = static_cast<std::size_t>(at - row.links.begin());
     return *at;
   }
 
@@ -74,9 +83,7 @@ private:
   }
 
   std::uint64_t seed_;
-  std::vector<std::vector<Link>> rows_;  // per sender, sorted by receiver
-  AgentId last_sender_ = std::numeric_limits<AgentId>::max();  // no link found yet
-  std::size_t last_ = 0;                                      // where in rows_[last_sender_]
+  std::vector<Row> rows_;  // by sender id
 };
 
 }  // namespace ascari
