@@ -19,7 +19,7 @@ public:
     range_ = setup.parameters.get("range", 50.0);
     exponent_ = setup.parameters.get("exponent", 2.0);
     if (!(range_ > 0)) setup.parameters.find("range")->fail("range must be positive");
-    random_ = ascari::LinkRandom(setup.seed);
+    random_ = ascari::LinkRandom(setup.seed, setup.agents);  // a row per sender: see concurrent_senders()
   }
 
   // Only states are seen here: remember the positions for forward().
@@ -27,6 +27,9 @@ public:
     positions_.resize(states.agents.size());
     for (std::size_t i = 0; i < states.agents.size(); ++i) positions_[i] = {states.agents[i].x, states.agents[i].y};
   }
+
+  // forward() reads the positions and draws from the sender's own row: senders may run at once.
+  bool concurrent_senders() const override { return true; }
 
   void forward(const ascari::MessageInfo& message, ascari::AgentId receiver, ascari::Verdict& verdict) override {
     const auto [xs, ys] = positions_[message.sender];
