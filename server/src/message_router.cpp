@@ -232,7 +232,10 @@ bool MessageRouter::prepare_route(std::vector<Mailbox>& mailboxes, const StateDa
     fail(e, sent_step);
   }
   scratch_.resize(std::max<std::size_t>(scratch_.size(), workers));
-  for (WorkerScratch& w : scratch_) w.candidates.clear();
+  for (WorkerScratch& w : scratch_) {
+    w.candidates.clear();
+    w.reasons.clear();  // the last step's were copied when it was committed
+  }
   return true;
 }
 
@@ -255,8 +258,8 @@ void MessageRouter::evaluate(unsigned worker, std::size_t begin, std::size_t end
 }
 
 std::string_view MessageRouter::kept_reason(unsigned worker, std::string_view reason) {
-  // A stage's reason need only be valid while it is called: kept here until the run ends,
-  // once per worker and text (a stage has a handful).
+  // A stage's reason need only be valid while it is called: kept here until the step is
+  // committed, once per worker and text.
   std::deque<std::string>& kept = scratch_[worker].reasons;
   for (const std::string& r : kept)
     if (r == reason) return r;

@@ -237,7 +237,7 @@ private:
   // next to each other would slow each other down.
   struct alignas(64) WorkerScratch {
     std::vector<Candidate> candidates;
-    std::deque<std::string> reasons;  // the drop reasons it met (a deque: they stay where they are)
+    std::deque<std::string> reasons;  // the drop reasons it met this step (a deque: they stay where they are)
   };
   std::vector<WorkerScratch> scratch_;  // per worker
   std::vector<Evaluation> evaluations_;             // the step's messages, in sending order
