@@ -302,6 +302,12 @@ void MessageRouter::evaluate_one(Evaluation& e, std::vector<Candidate>& candidat
     }
   }
   const std::span<Candidate> mine = std::span(candidates).subspan(first);
+  const auto drop_at = [&](Candidate& c, std::size_t stage, std::string_view reason, double rssi) {
+    c.alive = false;
+    c.dropped_by = static_cast<std::uint32_t>(stage);
+    c.reason = kept_reason(e.worker, reason);
+    c.rssi = rssi;
+  };
 
   // Every stage sees the message enter, even when nobody is left to hear it (a sender still
   // transmits); Verdict::delay() and attenuation() are always what accumulated so far along
@@ -311,10 +317,9 @@ void MessageRouter::evaluate_one(Evaluation& e, std::vector<Candidate>& candidat
   for (k = 0; k < stages.size(); ++k) {
     verdict.reset(message_delay, message_attenuation);
     stages.stage(k).receive(info, verdict);
-    if (verdict.dropped()) {
-      const std::string_view reason = kept_reason(e.worker, verdict.reason());
+    if (verdict.dropped()) {  // the whole message, for every receiver left: no receiver's RSSI goes with it
       for (Candidate& c : mine)
-        if (c.alive) c = {c.receiver, false, c.delay, c.attenuation, Reception::unknown, false, static_cast<std::uint32_t>(k), reason};
+        if (c.alive) drop_at(c, k, verdict.reason(), Reception::unknown);
       break;
     }
     message_delay = verdict.delay();
@@ -325,14 +330,12 @@ void MessageRouter::evaluate_one(Evaluation& e, std::vector<Candidate>& candidat
       if (!c.alive) continue;
       verdict.reset(message_delay + c.delay, message_attenuation + c.attenuation, c.rssi);
       stages.stage(k).forward(info, c.receiver, verdict);
-      c.rssi = verdict.rssi();
       if (verdict.dropped()) {
-        c.alive = false;
-        c.dropped_by = static_cast<std::uint32_t>(k);
-        c.reason = kept_reason(e.worker, verdict.reason());
+        drop_at(c, k, verdict.reason(), verdict.rssi());
       } else {
         c.delay = verdict.delay() - message_delay;
         c.attenuation = verdict.attenuation() - message_attenuation;
+        c.rssi = verdict.rssi();
       }
     }
   }

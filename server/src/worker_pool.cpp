@@ -63,7 +63,7 @@ void WorkerPool::start(const Task& task, std::size_t count, bool chunked) {
   task_ = &task;
   count_ = count;
   chunked_ = chunked;
-  const std::size_t per_chunk = (count + chunks_per_thread * size() - 1) / (chunks_per_thread * size());
+  const std::size_t per_chunk = even_chunk(count);
   chunk_ = std::max(batch, (per_chunk + batch - 1) / batch * batch);
   next_.store(0, std::memory_order_relaxed);
   for (Failure& f : failures_) f = {};
@@ -81,6 +81,10 @@ void WorkerPool::start(const Task& task, std::size_t count, bool chunked) {
     }
   }
   rethrow_lowest();
+}
+
+std::size_t WorkerPool::even_chunk(std::size_t count) const {
+  return (count + chunks_per_thread * size() - 1) / (chunks_per_thread * size());
 }
 
 void WorkerPool::rethrow_lowest() {
@@ -118,7 +122,7 @@ void WorkerPool::run_side_by_side_then(const std::function<void()>& first, const
   std::atomic<std::size_t> total{unknown}, next{0};
   std::size_t chunk = 1;  // written before total is published, read after
   const auto publish = [&](std::size_t n) {
-    chunk = std::max<std::size_t>(1, (n + chunks_per_thread * size() - 1) / (chunks_per_thread * size()));
+    chunk = std::max<std::size_t>(1, even_chunk(n));
     total.store(n, std::memory_order_release);
   };
   start(

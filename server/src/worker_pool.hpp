@@ -46,6 +46,8 @@ private:
   void work(unsigned worker);
   void take_chunks(unsigned worker);
   void rethrow_lowest();
+  // [0, count) in about chunks_per_thread chunks per thread: the size of one.
+  std::size_t even_chunk(std::size_t count) const;
 
   std::vector<std::thread> threads_;
   std::vector<Failure> failures_;  // per worker: its lowest chunk that threw
