@@ -136,18 +136,10 @@ void Engine::step() {
       for (const OutgoingMessage& m : mailboxes_[i].outbox) w->hear(m, static_cast<std::uint32_t>(i), k, t);
   // The paper's Figure 3: after integration, update the communication filter (from the states
   // at k + 1, which the channels see with that time) and forward what step k sent. Both it and
-  // the ground truth only read the states and write what is their own: side by side. Then the
-  // stages' verdicts on the messages, senders spread over the threads when every stage allows.
-  bool routing = false;
-  pool_.run_side_by_side_then(
-      [&] {
-        routing = router_.prepare_route(mailboxes_, database_, k, t, pool_.size());
-        if (routing && !router_.evaluation_is_concurrent()) router_.evaluate(0, 0, router_.senders_to_evaluate());
-      },
-      [&] { ground_truth_.update(database_); },
-      [&] { return routing && router_.evaluation_is_concurrent() ? router_.senders_to_evaluate() : std::size_t{0}; },
-      [&](unsigned worker, std::size_t begin, std::size_t end) { router_.evaluate(worker, begin, end); });
-  if (routing) router_.commit_route(mailboxes_);
+  // the ground truth only read the states and write what is their own: side by side, the
+  // thread done with the ground truth joining the parts of routing spread over the threads.
+  pool_.run_beside([&](const WorkerPool::Spread& spread) { router_.route(mailboxes_, database_, k, t, spread); },
+                   [&] { ground_truth_.update(database_); });
   for (auto& w : world_plugins_) router_.publish(w->outbox(), w->sender(), k, t);
 }
 

@@ -61,17 +61,31 @@ AgentStates MessageRouter::states_now(const StateDatabase& database) {
   return {database.time(), database.step(), views_, {}, walls_};
 }
 
-void MessageRouter::update_filters(Chain& chain, const StateDatabase& database) {
+void MessageRouter::update_filters(Chain& chain, const StateDatabase& database, const WorkerPool::Spread& spread) {
   AgentStates states = states_now(database);
   states.senders = chain.senders;
+  states.workers = spread.workers();
   for (std::size_t k = 0; k < chain.stages.size(); ++k) {
+    FilterTable& table = chain.tables[k];
     if (k == 0) {
-      chain.tables[0].reset(views_.size());
+      table.reset(views_.size());
     } else {
-      chain.tables[k].start_from(chain.tables[k - 1]);
+      table.start_from(chain.tables[k - 1]);
     }
     running_.second = k;
-    chain.stages.stage(k).updateFilter(states, chain.tables[k]);
+    FilterModule& stage = chain.stages.stage(k);
+    stage.updateFilter(states, table);
+    if (!stage.rows_per_sender()) continue;
+    table.share_rows();
+    // Even when a stage throws: the table must know every row it holds at its next reset.
+    struct EndSharing {
+      FilterTable& table;
+      std::span<const AgentId> senders;
+      ~EndSharing() { table.end_sharing(senders); }
+    } end_sharing{table, states.senders};
+    spread(states.senders.size(), [&](unsigned worker, std::size_t begin, std::size_t end) {
+      stage.updateRows(states, states.senders.subspan(begin, end - begin), worker, table);
+    });
   }
 }
 
@@ -183,14 +197,18 @@ Reception MessageRouter::reception(AgentId sender, AgentId receiver, double rssi
 }
 
 void MessageRouter::route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step,
-                          double sent_at) {
-  if (!prepare_route(mailboxes, database, sent_step, sent_at)) return;
-  evaluate(0, 0, senders_to_evaluate());
+                          double sent_at, const WorkerPool::Spread& spread) {
+  if (!prepare_route(mailboxes, database, sent_step, sent_at, spread)) return;
+  if (concurrent_) {
+    spread(sending_.size(), [this](unsigned worker, std::size_t begin, std::size_t end) { evaluate(worker, begin, end); });
+  } else {
+    evaluate(0, 0, sending_.size());
+  }
   commit_route(mailboxes);
 }
 
 bool MessageRouter::prepare_route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step,
-                                  double sent_at, unsigned workers) {
+                                  double sent_at, const WorkerPool::Spread& spread) {
   routing_step_ = sent_step;
   routing_time_ = sent_at;
   evaluations_.clear();
@@ -225,13 +243,13 @@ bool MessageRouter::prepare_route(std::vector<Mailbox>& mailboxes, const StateDa
     for (std::size_t c = 0; c < chains_.size(); ++c) {
       running_.first = c;
       if (chains_[c].senders.empty()) continue;
-      update_filters(chains_[c], database);
+      update_filters(chains_[c], database, spread);
       concurrent_ = concurrent_ && chains_[c].stages.concurrent_senders();
     }
   } catch (const std::exception& e) {
     fail(e, sent_step);
   }
-  scratch_.resize(std::max<std::size_t>(scratch_.size(), workers));
+  scratch_.resize(std::max<std::size_t>(scratch_.size(), spread.workers()));
   for (WorkerScratch& w : scratch_) {
     w.candidates.clear();
     w.reasons.clear();  // the last step's were copied when it was committed

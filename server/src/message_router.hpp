@@ -12,6 +12,7 @@
 #include "channel_chain.hpp"
 #include "mailbox.hpp"
 #include "state_database.hpp"
+#include "worker_pool.hpp"
 
 #include <deque>
 #include <map>
@@ -86,22 +87,13 @@ public:
   MessageRouter(const WorldConfig& world, const StateDatabase& database, const AgentDirectory& agents, const TopicDirectory& topics,
                 ChannelChains chains);
 
-  // After step k's control laws ran and the world was integrated: route every outbox.
-  void route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step, double sent_at);
-  // route() in three parts, for a caller with threads. prepare_route() takes the outboxes and
-  // updates the filters; then evaluate() passes the messages of the step's senders [begin,
-  // end) of [0, senders_to_evaluate()) through the stages, in any split, on several threads
-  // at once (workers 0 .. workers - 1) when evaluation_is_concurrent(); commit_route() then
-  // counts, traces and schedules everything in sending order, so the result does not depend on
-  // the split. prepare_route() returns false when nothing was sent (then nothing else is due).
-  bool prepare_route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step, double sent_at,
-                     unsigned workers = 1);
-  std::size_t senders_to_evaluate() const { return sending_.size(); }
-  // Every stage of the chains in use says its receive() and forward() may run for different
-  // senders at once (FilterModule::concurrent_senders()).
-  bool evaluation_is_concurrent() const { return concurrent_; }
-  void evaluate(unsigned worker, std::size_t begin, std::size_t end);
-  void commit_route(std::vector<Mailbox>& mailboxes);
+  // After step k's control laws ran and the world was integrated: route every outbox. The
+  // stages' rows (FilterModule::updateRows) and their verdicts on the messages of different
+  // senders are spread over the threads of `spread` where the stages allow it; everything is
+  // counted, traced and scheduled in sending order after, so the result does not depend on the
+  // thread count.
+  void route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step, double sent_at,
+             const WorkerPool::Spread& spread = WorkerPool::Spread::alone());
   // Every agent as channels see them, at the database's step (for world plugins); valid until
   // the states change.
   AgentStates states_now(const StateDatabase& database);
@@ -189,7 +181,15 @@ private:
     std::string error;  // a stage failed: the ChannelError's text (nothing after it was evaluated)
   };
 
-  void update_filters(Chain& chain, const StateDatabase& database);
+  // route() in three parts: takes the outboxes and updates the filters (false when nothing was
+  // sent); passes the messages of the senders [begin, end) of sending_ through the stages, on
+  // several threads at once (workers) when every stage in use says so (concurrent_); then
+  // counts, traces and schedules everything in sending order.
+  bool prepare_route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step, double sent_at,
+                     const WorkerPool::Spread& spread);
+  void evaluate(unsigned worker, std::size_t begin, std::size_t end);
+  void commit_route(std::vector<Mailbox>& mailboxes);
+  void update_filters(Chain& chain, const StateDatabase& database, const WorkerPool::Spread& spread);
   // The stages' verdicts on one message, into `e` and `candidates`; throws what a stage threw,
   // with the stage in `stage`.
   void evaluate_one(Evaluation& e, std::vector<Candidate>& candidates, std::size_t& stage);

@@ -1,7 +1,6 @@
 #include "worker_pool.hpp"
 
 #include <algorithm>
-#include <limits>
 
 namespace ascari {
 
@@ -96,55 +95,83 @@ void WorkerPool::rethrow_lowest() {
 
 void WorkerPool::run(std::size_t count, const Task& task) { start(task, count, true); }
 
-void WorkerPool::run_side_by_side(const std::function<void()>& first, const std::function<void()>& second) {
-  if (threads_.empty()) {
-    first();
-    second();
+void WorkerPool::Spread::operator()(std::size_t count, const Task& task) const {
+  if (count == 0) return;
+  if (!pool_ || pool_->threads_.empty()) {
+    task(0, 0, count);
     return;
   }
-  start(
-      [&](unsigned worker, std::size_t, std::size_t) {
-        if (worker == 0) first();
-        if (worker == 1) second();
-      },
-      size(), false);
+  pool_->spread(count, task);
 }
 
-void WorkerPool::run_side_by_side_then(const std::function<void()>& first, const std::function<void()>& second,
-                                       const std::function<std::size_t()>& count, const Task& task) {
-  if (threads_.empty()) {
-    first();
-    second();
-    if (const std::size_t n = count()) task(0, 0, n);
+void WorkerPool::spread(std::size_t count, const Task& task) {
+  if (phases_used_ == phases_.size()) {
+    task(0, 0, count);
     return;
   }
-  constexpr std::size_t unknown = std::numeric_limits<std::size_t>::max();
-  std::atomic<std::size_t> total{unknown}, next{0};
-  std::size_t chunk = 1;  // written before total is published, read after
-  const auto publish = [&](std::size_t n) {
-    chunk = std::max<std::size_t>(1, even_chunk(n));
-    total.store(n, std::memory_order_release);
-  };
+  Phase& p = phases_[phases_used_];
+  p.task = &task;
+  p.count = count;
+  p.chunk = std::max<std::size_t>(1, even_chunk(count));
+  p.next.store(0, std::memory_order_relaxed);
+  p.done.store(0, std::memory_order_relaxed);
+  p.failure = {};
+  phases_published_.store(++phases_used_, std::memory_order_release);
+  take_phase(p, 0);
+  // Spinning, not sleeping: the chunks left are this step's work, and short.
+  while (p.done.load(std::memory_order_acquire) < count) pause();
+  if (p.failure.error) std::rethrow_exception(p.failure.error);
+}
+
+void WorkerPool::take_phase(Phase& p, unsigned worker) {
+  for (std::size_t begin = p.next.fetch_add(p.chunk, std::memory_order_relaxed); begin < p.count;
+       begin = p.next.fetch_add(p.chunk, std::memory_order_relaxed)) {
+    const std::size_t end = std::min(p.count, begin + p.chunk);
+    try {
+      (*p.task)(worker, begin, end);
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(p.failing);
+      if (!p.failure.error || begin < p.failure.begin) p.failure = {begin, std::current_exception()};
+    }
+    p.done.fetch_add(end - begin, std::memory_order_acq_rel);
+  }
+}
+
+void WorkerPool::join_phases(unsigned worker) {
+  // The job's thread finishes every spread before it goes on, so once its job is done there is
+  // nothing left to join.
+  for (std::size_t seen = 0;;) {
+    if (seen < phases_published_.load(std::memory_order_acquire)) {
+      take_phase(phases_[seen++], worker);
+    } else if (job_done_.load(std::memory_order_acquire)) {
+      return;
+    } else {
+      pause();
+    }
+  }
+}
+
+void WorkerPool::run_beside(const std::function<void(const Spread&)>& first, const std::function<void()>& second) {
+  if (threads_.empty()) {
+    first(Spread(this));
+    second();
+    return;
+  }
+  phases_used_ = 0;
+  phases_published_.store(0, std::memory_order_relaxed);
+  job_done_.store(false, std::memory_order_relaxed);
   start(
       [&](unsigned worker, std::size_t, std::size_t) {
         if (worker == 0) {
-          try {
-            first();
-            publish(count());
-          } catch (...) {
-            publish(0);  // the others stop waiting
-            throw;
-          }
-        } else if (worker == 1) {
-          second();
+          struct Done {
+            std::atomic<bool>& done;
+            ~Done() { done.store(true, std::memory_order_release); }
+          } done{job_done_};
+          first(Spread(this));
+          return;
         }
-        // Spinning, not sleeping: first() is work of this step, and waking from a sleep would
-        // cost a good part of the task.
-        std::size_t n = total.load(std::memory_order_acquire);
-        for (; n == unknown; n = total.load(std::memory_order_acquire)) pause();
-        for (std::size_t begin = next.fetch_add(chunk, std::memory_order_relaxed); begin < n;
-             begin = next.fetch_add(chunk, std::memory_order_relaxed))
-          task(worker, begin, std::min(n, begin + chunk));
+        if (worker == 1) second();
+        join_phases(worker);
       },
       size(), false);
 }

@@ -1,12 +1,14 @@
 // A fixed pool of threads that runs a task over a range of agents in chunks, which the threads
 // take in turn until none is left (a thread that the machine slows down takes fewer), or runs
-// two independent jobs side by side. Agents are independent within a step, so any split gives
+// two independent jobs side by side, the first spreading parts of its work over every thread. Agents are independent within a step, so any split gives
 // the same result; threads spin briefly between steps, then sleep.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <exception>
 #include <functional>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -26,26 +28,53 @@ public:
   // thread is worker 0. Rethrows the exception of the lowest chunk that threw, so that the
   // error reported does not depend on the thread count.
   void run(std::size_t count, const Task& task);
-  // Two independent jobs at once: `first` on the calling thread, `second` on another. With one
-  // thread, one after the other, and second not at all when first throws. Rethrows first's
-  // exception before second's.
-  void run_side_by_side(const std::function<void()>& first, const std::function<void()>& second);
-  // run_side_by_side(first, second), then task over [0, count()) in chunks on every thread,
-  // each joining as soon as it is free: a thread done with `second` does not sleep while
-  // `first` finishes. count() is asked once, after first; 0 skips the task. With one thread,
-  // all in that order; when first throws, nothing runs after it and its exception is rethrown.
-  void run_side_by_side_then(const std::function<void()>& first, const std::function<void()>& second,
-                             const std::function<std::size_t()>& count, const Task& task);
+  // What a job run by run_beside() may spread over every thread: task over [0, count) in
+  // chunks, returning when all are done (worker 0 is the job's own thread; the others join as
+  // they become free). Rethrows the exception of the lowest chunk that threw, so that the error
+  // reported does not depend on the thread count. Spread::alone() runs the task on the calling
+  // thread, for callers without a pool.
+  class Spread {
+  public:
+    static Spread alone() { return Spread(nullptr); }
+    // The task's worker indices are below this.
+    unsigned workers() const { return pool_ ? pool_->size() : 1; }
+    void operator()(std::size_t count, const Task& task) const;
+
+  private:
+    friend class WorkerPool;
+    explicit Spread(WorkerPool* pool) : pool_(pool) {}
+    WorkerPool* pool_;
+  };
+  // Two jobs side by side: `first` on the calling thread, `second` on another; `first` may
+  // spread work over every thread, and the thread done with `second` joins it rather than
+  // sleep. With one thread, first then second, and second not at all when first throws.
+  // Rethrows first's exception before second's.
+  void run_beside(const std::function<void(const Spread&)>& first, const std::function<void()>& second);
 
 private:
   struct Failure {
     std::size_t begin = 0;  // of the chunk that threw
     std::exception_ptr error;
   };
+  // One spread of a run_beside(), never reused within it: a thread late to it finds its
+  // chunks taken and goes on to the next.
+  struct Phase {
+    const Task* task = nullptr;
+    std::size_t count = 0, chunk = 1;
+    std::atomic<std::size_t> next{0};  // the first index of the next chunk to take
+    std::atomic<std::size_t> done{0};  // indices whose chunk returned or threw
+    std::mutex failing;                // guards `failure`
+    Failure failure;                   // the lowest chunk that threw
+  };
+  // More spreads than this in one run_beside() run on the job's thread alone.
+  static constexpr std::size_t max_phases = 32;
   void start(const Task& task, std::size_t count, bool chunked);
   void work(unsigned worker);
   void take_chunks(unsigned worker);
   void rethrow_lowest();
+  void spread(std::size_t count, const Task& task);
+  void take_phase(Phase& phase, unsigned worker);
+  void join_phases(unsigned worker);
   // [0, count) in about chunks_per_thread chunks per thread: the size of one.
   std::size_t even_chunk(std::size_t count) const;
 
@@ -58,6 +87,10 @@ private:
   std::atomic<std::uint64_t> generation_{0};
   std::atomic<unsigned> pending_{0};
   std::atomic<bool> stopping_{false};
+  std::array<Phase, max_phases> phases_;
+  std::size_t phases_used_ = 0;               // by the job's thread
+  std::atomic<std::size_t> phases_published_{0};
+  std::atomic<bool> job_done_{false};         // run_beside()'s first job returned or threw
 };
 
 }  // namespace ascari

@@ -74,6 +74,18 @@ std::string init_error(const std::string& name, const std::vector<Parameter>& li
 // Worlds of agents as a channel sees them.
 
 // Views point into the vectors' buffers, which a move keeps; a copy would not.
+// What the router does with a stage before routing: updateFilter(), then (for a stage that
+// says its rows are per sender) updateRows() for the senders in parts, here in three parts by
+// two workers in turn, so that each worker's scratch meets several parts.
+void update(FilterModule& stage, AgentStates states, FilterTable& table) {
+  states.workers = 2;
+  stage.updateFilter(states, table);
+  if (!stage.rows_per_sender()) return;
+  const std::size_t n = states.senders.size(), third = (n + 2) / 3;
+  for (std::size_t begin = 0, part = 0; begin < n; begin += third, ++part)
+    stage.updateRows(states, states.senders.subspan(begin, std::min(third, n - begin)), static_cast<unsigned>(part % 2), table);
+}
+
 struct World {
   static inline const std::vector<std::string> state_names{"x", "y", "theta"};
   std::vector<std::string> names;
@@ -248,7 +260,7 @@ TEST(Channels, IdealLetsEverythingThrough) {
   auto ideal = stage("ideal");
   FilterTable table;
   table.reset(5);
-  ideal->updateFilter(w.snapshot(), table);
+  update(*ideal, w.snapshot(), table);
   for (AgentId s = 0; s < 5; ++s) EXPECT_TRUE(table.hears_everyone(s));
   const std::vector<std::uint8_t> bytes(10, 1);
   const MessageInfo m{0, 0, true, "t", "T", bytes, 0.0, 0};
@@ -298,7 +310,7 @@ TEST(Range, HandComputedCases) {
     auto range = stage("range", {{"area", area}});
     FilterTable table;
     table.reset(6);
-    range->updateFilter(w.snapshot(), table);
+    update(*range, w.snapshot(), table);
     std::vector<std::vector<int>> out(6);
     for (AgentId s = 0; s < 6; ++s)
       for (AgentId r = 0; r < 6; ++r)
@@ -328,7 +340,7 @@ TEST(Range, MatchesBruteForceOnRandomWorlds) {
       auto range = stage("range", {{"area", area}}, seed, n);
       FilterTable table;
       table.reset(n);
-      range->updateFilter(w.snapshot(), table);
+      update(*range, w.snapshot(), table);
       expect_matches_brute_force(w, table, area);
       // Move everyone a little and update the same instance again.
       std::mt19937_64 random(seed + 100);
@@ -336,7 +348,7 @@ TEST(Range, MatchesBruteForceOnRandomWorlds) {
       for (std::size_t i = 0; i < n; ++i)
         if (placed(w.views[i])) w.place(i, w.views[i].x + step(random), w.views[i].y + step(random), w.views[i].radius);
       table.reset(n);
-      range->updateFilter(w.snapshot(1), table);
+      update(*range, w.snapshot(1), table);
       expect_matches_brute_force(w, table, area);
     }
   }
@@ -379,7 +391,7 @@ TEST(Range, FollowsAgentsThatMoveAcrossCellsLoseOrGainTheirPlaceOrLeaveTheBox) {
       SCOPED_TRACE(areas[k]);
       FilterTable table;
       table.reset(n);
-      ranges[k]->updateFilter(w.snapshot(step), table);
+      update(*ranges[k], w.snapshot(step), table);
       expect_matches_brute_force(w, table, areas[k]);
     }
   }
@@ -398,7 +410,7 @@ TEST(Range, EdgeWorlds) {
       auto range = stage("range", {{"area", area}});
       FilterTable table;
       table.reset(w->views.size());
-      range->updateFilter(w->snapshot(), table);
+      update(*range, w->snapshot(), table);
       expect_matches_brute_force(*w, table, area);
     }
   }
@@ -420,7 +432,7 @@ TEST(Range, OnlyTakesAwayWhatEarlierStagesAllowed) {
     }
     FilterTable table = before;
     auto range = stage("range", {{"area", area}});
-    range->updateFilter(w.snapshot(), table);
+    update(*range, w.snapshot(), table);
     expect_matches_brute_force(w, table, area, &before);
   }
 }
@@ -443,7 +455,7 @@ TEST(Range, TenThousandAgentsUseTheGridNotAllPairs) {
     // Warm up on both worlds, then time alternating updates and count allocations.
     for (int k = 0; k < 4; ++k) {
       table.reset(n);
-      range->updateFilter((k % 2 ? b : a).snapshot(), table);
+      update(*range, (k % 2 ? b : a).snapshot(), table);
     }
     std::vector<double> seconds;
     seconds.reserve(20);
@@ -451,7 +463,7 @@ TEST(Range, TenThousandAgentsUseTheGridNotAllPairs) {
     for (int k = 0; k < 20; ++k) {
       table.reset(n);
       const auto t0 = clock::now();
-      range->updateFilter((k % 2 ? b : a).snapshot(), table);
+      update(*range, (k % 2 ? b : a).snapshot(), table);
       seconds.push_back(std::chrono::duration<double>(clock::now() - t0).count());
     }
     EXPECT_EQ(allocation_count() - allocations_before, 0u) << "a warm update allocated";
@@ -688,7 +700,7 @@ RadioOutcome radio_losses(FilterModule& radio, double d, std::size_t bytes, int 
   w.views[2].x = w.views[2].y = nan;  // no position
   FilterTable table;
   table.reset(3);
-  radio.updateFilter(w.snapshot(), table);
+  update(radio, w.snapshot(), table);
   EXPECT_TRUE(table.hears_everyone(0)) << "radio decides per message, not in the table";
   const std::vector<std::uint8_t> payload(bytes, 0);
   RadioOutcome out;
@@ -792,8 +804,8 @@ TEST(Radio, ChangeTakesTheNewParametersAndKeepsTheStreams) {
   w.place(1, 30, 0, inf);
   FilterTable table;
   table.reset(2);
-  changed->updateFilter(w.snapshot(), table);
-  fresh->updateFilter(w.snapshot(), table);
+  update(*changed, w.snapshot(), table);
+  update(*fresh, w.snapshot(), table);
   const std::vector<std::uint8_t> payload(20, 0);
   int lost = 0;
   for (int k = 0; k < 2000; ++k) {
@@ -877,7 +889,7 @@ TEST(Radio, EachDecisionIsTheFormulasWithItsDraws) {
   w.place(1, w.views[0].x, w.views[0].y, inf);  // distance 0
   FilterTable table;
   table.reset(n);
-  radio->updateFilter(w.snapshot(), table);
+  update(*radio, w.snapshot(), table);
   const std::vector<std::uint8_t> payload(5000, 0);
   std::size_t lost = 0, pairs = 0;
   for (std::uint64_t k = 0; k < 3000; ++k) {
@@ -993,7 +1005,7 @@ TEST(LineOfSight, MatchesBruteForceOnRandomWorlds) {
     auto los = stage("line_of_sight", {}, 1, 40);
     FilterTable table;
     table.reset(40);
-    los->updateFilter(states, table);
+    update(*los, states, table);
     std::size_t blocked = 0;
     for (AgentId s = 0; s < 40; ++s)
       for (AgentId r = 0; r < 40; ++r) {
@@ -1022,7 +1034,7 @@ TEST(LineOfSight, WithAWallLossWallsAttenuateInsteadOfBlocking) {
   auto los = stage("line_of_sight", {{"wall_loss", "10"}}, 1, 5);
   FilterTable table;
   table.reset(5);
-  los->updateFilter(states, table);
+  update(*los, states, table);
   for (AgentId s = 0; s < 5; ++s) EXPECT_TRUE(table.hears_everyone(s)) << s << ": no one is filtered out";
   const std::vector<std::uint8_t> bytes(8, 0);
   const MessageInfo m{0, 0, true, "t", "T", bytes, 0.0, 0};
@@ -1043,7 +1055,7 @@ TEST(LineOfSight, WithAWallLossWallsAttenuateInsteadOfBlocking) {
   // Blocking stays the default.
   auto blocking = stage("line_of_sight", {}, 1, 5);
   table.reset(5);
-  blocking->updateFilter(states, table);
+  update(*blocking, states, table);
   EXPECT_FALSE(table.allows(0, 1));
   EXPECT_FALSE(table.allows(0, 2));
   EXPECT_TRUE(table.allows(0, 3));
@@ -1056,7 +1068,7 @@ TEST(LineOfSight, WithAWallLossWallsAttenuateInsteadOfBlocking) {
             "w.yaml:3:7: wall_loss: expected a number between 0 and 1e+06, got 'thick'");
   auto written_out = stage("line_of_sight", {{"wall_loss", "none"}}, 1, 5);  // the default, written out: walls block
   table.reset(5);
-  written_out->updateFilter(states, table);
+  update(*written_out, states, table);
   EXPECT_FALSE(table.allows(0, 1));
 }
 
@@ -1075,7 +1087,7 @@ TEST(LineOfSight, WallLossCanChangeAndABadValueFailsNamingIt) {
   const auto outcome = [&] {
     FilterTable table;
     table.reset(2);
-    los->updateFilter(states, table);
+    update(*los, states, table);
     Verdict v;
     los->forward(m, 1, v);
     return std::pair{table.allows(0, 1), v.attenuation()};
@@ -1126,7 +1138,7 @@ TEST(LineOfSight, AfterRangeMatchesBruteForceNearAndFar) {
       table.restrict_to(s, near);
     }
     const FilterTable in_range = table;
-    los->updateFilter(states, table);
+    update(*los, states, table);
     std::size_t blocked = 0;
     for (AgentId s = 0; s < n; ++s)
       for (AgentId r = 0; r < n; ++r) {
@@ -1153,7 +1165,7 @@ TEST(LineOfSight, AfterRangeItOnlyTakesAway) {
   const std::vector<AgentId> in_range = {1, 2};
   table.restrict_to(0, in_range);
   auto los = stage("line_of_sight", {}, 1, 3);
-  los->updateFilter(states, table);
+  update(*los, states, table);
   EXPECT_FALSE(table.allows(0, 1));
   EXPECT_TRUE(table.allows(0, 2));
   EXPECT_TRUE(table.hears_everyone(2) || table.allows(2, 1)) << "2 sees 1 past the wall's end";

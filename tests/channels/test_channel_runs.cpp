@@ -277,11 +277,11 @@ TEST(ChannelRuns, ParameterErrorsInTheConfigNameTheirPlace) {
 // The per-message events agree with the statistics, message by message: each sent message
 // is one `sent` event, each pair offered to a receiver ends delivered or dropped exactly once,
 // a delivery comes at least one step after its sending, and a drop names its stage and reason.
-// Stages that allow it (range, radio, drop, delay) see a step's senders on several threads at
-// once: every event, in the same order, and every count are those of one thread.
+// Stages that allow it (range, line_of_sight, radio, drop, delay) make their rows and see a
+// step's senders on several threads at once: every event, in the same order, and every count
+// are those of one thread, with walls or without.
 TEST(ChannelRuns, EveryEventIsTheSameOnOneAndThreeThreads) {
-  const WorldConfig world = parse_world(beacon_world(R"(
-  - plugin: range
+  const std::string lossy_tail = R"(
   - plugin: radio
     shadowing: 6
     exponent: 3.5
@@ -292,35 +292,84 @@ TEST(ChannelRuns, EveryEventIsTheSameOnOneAndThreeThreads) {
   - plugin: delay
     mean: 0.03
     jitter: 0.02
-)",
-                                                     "", 200),
-                                        "threads.yaml", {});
-  const auto events_of = [&](unsigned threads) {
+)";
+  const std::string walls = R"(  OBSTACLES:
+  - {wall: [[5, 0], [5, 14]]}
+  - {wall: [[10, 6], [10, 20]]}
+  - {polygon: [[13, 3], [16, 3], [16, 6], [13, 6]]}
+)";
+  std::uint64_t without_walls = 0;  // deliveries
+  for (const bool with_walls : {false, true}) {
+    SCOPED_TRACE(with_walls ? "[range, line_of_sight, radio, drop, delay], walls" : "[range, radio, drop, delay]");
+    std::string text = beacon_world(std::string("  - plugin: range") + (with_walls ? "\n  - plugin: line_of_sight" : "") + lossy_tail, "", 200);
+    if (with_walls) text.insert(text.find("  BEHAVIORS:"), walls);
+    const WorldConfig world = parse_world(text, "threads.yaml", {});
+    const auto events_of = [&](unsigned threads) {
+      PluginLoader p = plugins();
+      Engine engine(world, p, threads);
+      engine.keep_message_events(true);
+      std::vector<std::string> lines;
+      for (int k = 0; k < 60; ++k) {
+        engine.step();
+        for (const MessageEvent& e : engine.message_events())
+          lines.push_back(fmt::format("{} {} {}>{} {}B sent {} at {} stage {} '{}' dx {} dy {} rssi {}", static_cast<int>(e.kind),
+                                      e.message, e.sender, e.receiver, e.bytes, e.sent_step, e.step, e.stage, e.reason, e.reception.dx,
+                                      e.reception.dy, e.reception.rssi));
+      }
+      const MessageStats& s = engine.message_stats();
+      lines.push_back(fmt::format("sent {} delivered {} dropped {} in flight {}", s.sent, s.delivered, s.dropped, s.in_flight));
+      for (const StageStats& st : s.stages)
+        for (const auto& [reason, count] : st.reasons) lines.push_back(fmt::format("{}: {} {}", st.plugin, reason, count));
+      return std::pair{lines, s.delivered};
+    };
+    const auto [one, delivered] = events_of(1);
+    const auto [three, delivered_on_three] = events_of(3);
+    ASSERT_GT(one.size(), 10000u);  // 200 senders a step, each heard by tens
+    EXPECT_NE(std::find_if(one.begin(), one.end(), [](const std::string& l) { return l.find("'packet error'") != std::string::npos; }),
+              one.end());
+    EXPECT_NE(std::find_if(one.begin(), one.end(), [](const std::string& l) { return l.find("'random loss'") != std::string::npos; }),
+              one.end());
+    ASSERT_EQ(three.size(), one.size());
+    for (std::size_t k = 0; k < one.size(); ++k) ASSERT_EQ(three[k], one[k]) << "event " << k;
+    if (!with_walls) {
+      without_walls = delivered;
+    } else {
+      EXPECT_LT(delivered, without_walls * 9 / 10) << "the walls block many links";
+    }
+  }
+}
+
+// Agents that move: at every step each broadcast reaches exactly the agents within its
+// sender's radius at the states range saw (those after the sending step's integration), on
+// three threads as on one. A row left over from an earlier step would keep reaching agents
+// that moved away, or lose ones that came near.
+TEST(ChannelRuns, RangeOnThreadsFollowsAgentsThatMove) {
+  const WorldConfig world = parse_world(beacon_world("  - plugin: range\n", "    period: 0.01\n    v: '3 + 2*sin(i)'\n    w: 'cos(3*i)'\n", 120), "moving.yaml", {});
+  for (unsigned threads : {1u, 3u}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
     PluginLoader p = plugins();
     Engine engine(world, p, threads);
     engine.keep_message_events(true);
-    std::vector<std::string> lines;
-    for (int k = 0; k < 60; ++k) {
+    std::map<std::uint64_t, std::uint64_t> expected, delivered;  // per message
+    for (int k = 0; k < 40; ++k) {
       engine.step();
-      for (const MessageEvent& e : engine.message_events())
-        lines.push_back(fmt::format("{} {} {}>{} {}B sent {} at {} stage {} '{}' dx {} dy {} rssi {}", static_cast<int>(e.kind), e.message,
-                                    e.sender, e.receiver, e.bytes, e.sent_step, e.step, e.stage, e.reason, e.reception.dx,
-                                    e.reception.dy, e.reception.rssi));
+      const std::vector<std::uint64_t> near = neighbours(engine);
+      for (const MessageEvent& e : engine.message_events()) {
+        if (e.kind == MessageEvent::Kind::sent) expected[e.message] = near[e.sender];
+        if (e.kind == MessageEvent::Kind::delivered) ++delivered[e.message];
+      }
     }
-    const MessageStats& s = engine.message_stats();
-    lines.push_back(fmt::format("sent {} delivered {} dropped {} in flight {}", s.sent, s.delivered, s.dropped, s.in_flight));
-    for (const StageStats& st : s.stages)
-      for (const auto& [reason, count] : st.reasons) lines.push_back(fmt::format("{}: {} {}", st.plugin, reason, count));
-    return lines;
-  };
-  const std::vector<std::string> one = events_of(1), three = events_of(3);
-  ASSERT_GT(one.size(), 20000u);  // 200 senders a step, each heard by tens
-  EXPECT_NE(std::find_if(one.begin(), one.end(), [](const std::string& l) { return l.find("'packet error'") != std::string::npos; }),
-            one.end());
-  EXPECT_NE(std::find_if(one.begin(), one.end(), [](const std::string& l) { return l.find("'random loss'") != std::string::npos; }),
-            one.end());
-  ASSERT_EQ(three.size(), one.size());
-  for (std::size_t k = 0; k < one.size(); ++k) ASSERT_EQ(three[k], one[k]) << "event " << k;
+    ASSERT_EQ(expected.size(), 40u * 120u);
+    std::size_t compared = 0, heard = 0;
+    for (const auto& [message, count] : expected) {
+      if (message >= 39u * 120u) break;  // the last step's are delivered after the run
+      EXPECT_EQ(delivered[message], count) << "message " << message;
+      ++compared;
+      heard += count;
+    }
+    EXPECT_EQ(compared, 39u * 120u);
+    EXPECT_GT(heard, compared) << "agents hear each other";
+  }
 }
 
 TEST(ChannelRuns, MessageEventsAccountForEveryMessageAndPair) {

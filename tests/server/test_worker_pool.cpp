@@ -1,11 +1,12 @@
 // The worker pool: every agent in exactly one chunk, the lowest failing agent's exception, and
-// two jobs side by side on two threads (one after the other on one).
+// two jobs side by side on two threads (one after the other on one), the first spreading work.
 #include "worker_pool.hpp"
 
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -41,26 +42,28 @@ TEST(WorkerPool, TheLowestFailingAgentsExceptionIsRethrown) {
   }
 }
 
-TEST(WorkerPool, SideBySideRunsBothJobsOnTwoThreads) {
+using Spread = WorkerPool::Spread;
+
+TEST(WorkerPool, BesideRunsBothJobsOnTwoThreads) {
   WorkerPool pool(2);
   std::thread::id first, second;
-  pool.run_side_by_side([&] { first = std::this_thread::get_id(); }, [&] { second = std::this_thread::get_id(); });
+  pool.run_beside([&](const Spread&) { first = std::this_thread::get_id(); }, [&] { second = std::this_thread::get_id(); });
   EXPECT_EQ(first, std::this_thread::get_id()) << "the first job on the calling thread";
   EXPECT_NE(second, std::thread::id());
   EXPECT_NE(second, first);
 
   WorkerPool alone(1);
   std::vector<int> order;
-  alone.run_side_by_side([&] { order.push_back(1); }, [&] { order.push_back(2); });
+  alone.run_beside([&](const Spread&) { order.push_back(1); }, [&] { order.push_back(2); });
   EXPECT_EQ(order, (std::vector<int>{1, 2}));
 }
 
-TEST(WorkerPool, SideBySideRethrowsTheFirstJobsExceptionFirst) {
+TEST(WorkerPool, BesideRethrowsTheFirstJobsExceptionFirst) {
   for (unsigned threads : {1u, 2u, 3u}) {
     WorkerPool pool(threads);
     bool second_ran = false;
     try {
-      pool.run_side_by_side([] { throw std::runtime_error("first"); }, [&] {
+      pool.run_beside([](const Spread&) { throw std::runtime_error("first"); }, [&] {
         second_ran = true;
         throw std::runtime_error("second");
       });
@@ -72,43 +75,70 @@ TEST(WorkerPool, SideBySideRethrowsTheFirstJobsExceptionFirst) {
   }
 }
 
-// The task after the two jobs: every index once, on every thread once the jobs are done, its
-// count asked after the first job; with one thread, all in order.
-TEST(WorkerPool, AfterTheJobsEveryThreadSharesTheTask) {
+// The first job's spreads, one after the other: every index once each time, on every thread
+// once the second job is done, whatever was spread before (more spreads than the pool keeps
+// apart run on the first job's thread); with one thread, all in order on it.
+TEST(WorkerPool, TheFirstJobsSpreadsShareEveryThread) {
   for (unsigned threads : {1u, 2u, 3u}) {
     WorkerPool pool(threads);
-    std::size_t count = 0;
     std::atomic<bool> second_done{false};
-    std::vector<std::atomic<int>> seen(500);
-    std::atomic<int> before_jobs_done{0};
+    std::atomic<int> before_second_done{0};
     std::vector<std::atomic<int>> by_worker(threads);
-    pool.run_side_by_side_then(
-        [&] { count = seen.size(); }, [&] { second_done = true; }, [&] { return count; },
-        [&](unsigned worker, std::size_t begin, std::size_t end) {
-          if (worker == 1 && !second_done) ++before_jobs_done;
-          ++by_worker[worker];
-          for (std::size_t i = begin; i < end; ++i) ++seen[i];
-        });
-    for (const auto& s : seen) EXPECT_EQ(s, 1);
-    EXPECT_EQ(before_jobs_done, 0) << "the second job's thread takes chunks only after it";
+    std::vector<int> seen(500, 0);
+    std::vector<std::atomic<int>> seen_at_once(500);
+    unsigned workers = 0;
+    pool.run_beside(
+        [&](const Spread& spread) {
+          workers = spread.workers();
+          for (int round = 0; round < 40; ++round) {
+            spread(seen_at_once.size(), [&](unsigned worker, std::size_t begin, std::size_t end) {
+              if (worker == 1 && !second_done) ++before_second_done;
+              ++by_worker[worker];
+              for (std::size_t i = begin; i < end; ++i) ++seen_at_once[i];
+            });
+            // Each spread is done when it returns: the next one sees all of it.
+            for (std::size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen_at_once[i], ++seen[i]) << "index " << i;
+          }
+          spread(0, [&](unsigned, std::size_t, std::size_t) { ADD_FAILURE() << "a count of 0 runs nothing"; });
+        },
+        [&] { second_done = true; });
+    EXPECT_EQ(workers, threads);
+    EXPECT_EQ(seen, std::vector<int>(500, 40));
+    EXPECT_EQ(before_second_done, 0) << "the second job's thread takes chunks only after it";
     EXPECT_TRUE(second_done);
     std::size_t chunks = 0;
     for (const auto& b : by_worker) chunks += static_cast<std::size_t>(b.load());
-    EXPECT_GE(chunks, threads) << "in chunks, so that every thread can take some";
-
-    bool ran = false;
-    pool.run_side_by_side_then([] {}, [] {}, [] { return std::size_t{0}; }, [&](unsigned, std::size_t, std::size_t) { ran = true; });
-    EXPECT_FALSE(ran) << "a count of 0 runs nothing";
-
-    // The first job's exception, after which the task does not run (and no thread waits for it).
-    bool task_ran = false;
-    try {
-      pool.run_side_by_side_then([] { throw std::runtime_error("first"); }, [] {}, [] { return std::size_t{10}; },
-                                 [&](unsigned, std::size_t, std::size_t) { task_ran = true; });
-      ADD_FAILURE() << "no exception";
-    } catch (const std::runtime_error& e) {
-      EXPECT_STREQ(e.what(), "first");
-    }
-    EXPECT_FALSE(task_ran);
+    EXPECT_GE(chunks, 40 * threads) << "in chunks, so that every thread can take some";
   }
+}
+
+// Agents 300, 400, ... fail in a spread: the lowest's error, whatever the thread count, and the
+// first job may go on after catching it.
+TEST(WorkerPool, ASpreadRethrowsTheLowestFailingIndexsException) {
+  for (unsigned threads : {1u, 2u, 3u}) {
+    WorkerPool pool(threads);
+    std::string error;
+    std::size_t after = 0;
+    pool.run_beside(
+        [&](const Spread& spread) {
+          try {
+            spread(1000, [](unsigned, std::size_t begin, std::size_t end) {
+              for (std::size_t i = begin; i < end; ++i)
+                if (i >= 300 && i % 100 == 0) throw std::runtime_error("agent " + std::to_string(i));
+            });
+          } catch (const std::runtime_error& e) {
+            error = e.what();
+          }
+          std::atomic<std::size_t> count{0};
+          spread(100, [&](unsigned, std::size_t begin, std::size_t end) { count += end - begin; });
+          after = count;
+        },
+        [] {});
+    EXPECT_EQ(error, "agent 300") << threads << " threads";
+    EXPECT_EQ(after, 100u);
+  }
+  EXPECT_EQ(Spread::alone().workers(), 1u);
+  std::vector<std::size_t> alone;
+  Spread::alone()(3, [&](unsigned worker, std::size_t begin, std::size_t end) { alone = {worker, begin, end}; });
+  EXPECT_EQ(alone, (std::vector<std::size_t>{0, 0, 3}));
 }

@@ -100,8 +100,16 @@ public:
       wall_cells_.push_back(between(spot(w.x1, w.y1), spot(w.x2, w.y2)));
       for_cells(wall_cells_.back(), [&](std::size_t c) { cells_[c].push_back(k); });
     }
-    seen_.assign(walls_.size(), 0);
   }
+
+  // A look-up's record of the walls it saw (so that a wall in several cells counts once), and
+  // a gathered area's walls: one per thread that looks up at the same time.
+  struct Probe {
+    std::vector<std::uint64_t> seen;  // per wall: the last look-up or gathering that saw it
+    std::uint64_t stamp = 0;
+    std::vector<std::uint32_t> gathered;  // the walls of the last gathered area
+  };
+  Probe probe() const { return {std::vector<std::uint64_t>(walls_.size(), 0), 0, {}}; }
 
   // Cells are indexed by dividing by the cell size, for walls and segments alike: the map is
   // monotonic, so the cells of a segment's bounding box are those between its ends' cells.
@@ -120,14 +128,14 @@ public:
 
   // How many walls segment a-b meets, counting at most `enough`; b's spot is `to`. Tests the
   // walls of the segment's cells, each once.
-  std::size_t meets(double ax, double ay, double bx, double by, const Spot& from, const Spot& to,
-                    std::size_t enough = std::numeric_limits<std::size_t>::max()) {
-    ++stamp_;
+  std::size_t meets(double ax, double ay, double bx, double by, const Spot& from, const Spot& to, Probe& probe,
+                    std::size_t enough = std::numeric_limits<std::size_t>::max()) const {
+    const std::uint64_t stamp = ++probe.stamp;
     std::size_t hits = 0;
     for_cells(between(from, to), [&](std::size_t c) {
       for (std::uint32_t k : cells_[c]) {
-        if (hits >= enough || seen_[k] == stamp_) continue;
-        seen_[k] = stamp_;
+        if (hits >= enough || probe.seen[k] == stamp) continue;
+        probe.seen[k] = stamp;
         hits += segments_meet(ax, ay, bx, by, walls_[k]);
       }
     });
@@ -136,24 +144,24 @@ public:
 
   // Gathers the walls of `area` once, for many segments within it (a sender's to its
   // receivers) to test with meets_gathered().
-  void gather(const Cells& area) {
-    ++stamp_;
-    gathered_.clear();
+  void gather(const Cells& area, Probe& probe) const {
+    const std::uint64_t stamp = ++probe.stamp;
+    probe.gathered.clear();
     for_cells(area, [&](std::size_t c) {
       for (std::uint32_t k : cells_[c])
-        if (seen_[k] != stamp_) {
-          seen_[k] = stamp_;
-          gathered_.push_back(k);
+        if (probe.seen[k] != stamp) {
+          probe.seen[k] = stamp;
+          probe.gathered.push_back(k);
         }
     });
   }
   // Whether segment a-b, within the gathered area, meets a wall. The gathered walls it tests
   // are those whose cells overlap the segment's: the walls meets() would test, so the answer is
   // the same.
-  bool meets_gathered(double ax, double ay, double bx, double by, const Spot& from, const Spot& to) const {
+  bool meets_gathered(double ax, double ay, double bx, double by, const Spot& from, const Spot& to, const Probe& probe) const {
     const Cells cells = between(from, to);
     if (cells.count() == 0) return false;
-    for (std::uint32_t k : gathered_)
+    for (std::uint32_t k : probe.gathered)
       if (cells.overlap(wall_cells_[k]) && segments_meet(ax, ay, bx, by, walls_[k])) return true;
     return false;
   }
@@ -169,9 +177,6 @@ private:
   std::vector<Wall> walls_;
   std::vector<Cells> wall_cells_;  // per wall: the cells it is listed in
   std::vector<std::vector<std::uint32_t>> cells_;
-  std::vector<std::uint64_t> seen_;  // per wall: the last look-up or gathering that saw it
-  std::uint64_t stamp_ = 0;
-  std::vector<std::uint32_t> gathered_;  // the walls of the last gathered area
   double x0_ = 0, y0_ = 0, cell_ = 1;
   std::uint32_t nx_ = 0, ny_ = 0;
 };
@@ -195,25 +200,38 @@ public:
     wall_loss_ = none ? std::nullopt : std::optional<double>(changed.number_in("wall_loss", 0.0, 0.0, 1e6));
   }
 
-  void updateFilter(const ascari::AgentStates& states, ascari::FilterTable& table) override {
+  // Builds the wall grid at the first step (obstacles are static); the senders' rows are
+  // updateRows()'.
+  void updateFilter(const ascari::AgentStates& states, ascari::FilterTable& /*table*/) override {
     agents_ = states.agents;
+    blocking_ = false;
     if (states.walls.empty()) return;
     if (!built_) {
-      grid_.build(states.walls);  // obstacles are static
+      grid_.build(states.walls);
       built_ = true;
     }
-    if (wall_loss_) return;  // walls weaken messages in forward(), they block none
+    while (workers_.size() < std::max(1u, states.workers)) workers_.push_back({grid_.probe(), {}, {}});
+    blocking_ = !wall_loss_;  // else walls weaken messages in forward(), they block none
+  }
+
+  // A sender's row reads the grid and the states, and writes the worker's own probe and lists.
+  bool rows_per_sender() const override { return true; }
+  void updateRows(const ascari::AgentStates& states, std::span<const AgentId> senders, unsigned worker,
+                  ascari::FilterTable& table) override {
+    if (!blocking_) return;
     const std::span<const ascari::AgentView> agents = states.agents;
-    for (AgentId s : states.senders) {
+    Worker& w = workers_[worker];
+    for (AgentId s : senders) {
       if (!placed(s)) continue;
       const double sx = agents[s].x, sy = agents[s].y;
       const WallGrid::Spot from = grid_.spot(sx, sy);
       if (table.hears_everyone(s)) {
-        visible_.clear();
+        w.visible.clear();
         for (AgentId r = 0; r < agents.size(); ++r)
-          if (r == s || !placed(r) || !grid_.meets(sx, sy, agents[r].x, agents[r].y, from, grid_.spot(agents[r].x, agents[r].y), 1))
-            visible_.push_back(r);
-        if (visible_.size() < agents.size()) table.restrict_to(s, visible_);
+          if (r == s || !placed(r) ||
+              !grid_.meets(sx, sy, agents[r].x, agents[r].y, from, grid_.spot(agents[r].x, agents[r].y), w.probe, 1))
+            w.visible.push_back(r);
+        if (w.visible.size() < agents.size()) table.restrict_to(s, w.visible);
         continue;
       }
       // A restricted sender's receivers are usually near it (after range): the walls of the
@@ -221,36 +239,37 @@ public:
       const std::span<const AgentId> receivers = table.receivers(s);
       WallGrid::Cells area;
       area.cover(from);
-      placed_receivers_.clear();
+      w.placed_receivers.clear();
       for (AgentId r : receivers)
         if (r != s && placed(r)) {
-          placed_receivers_.push_back({r, grid_.spot(agents[r].x, agents[r].y)});
-          area.cover(placed_receivers_.back().spot);
+          w.placed_receivers.push_back({r, grid_.spot(agents[r].x, agents[r].y)});
+          area.cover(w.placed_receivers.back().spot);
         }
       const bool gather = area.count() <= gathered_cells;
-      if (gather) grid_.gather(area);
-      visible_.clear();
-      auto next = placed_receivers_.begin();
+      if (gather) grid_.gather(area, w.probe);
+      w.visible.clear();
+      auto next = w.placed_receivers.begin();
       for (AgentId r : receivers) {
-        if (next != placed_receivers_.end() && next->id == r) {
+        if (next != w.placed_receivers.end() && next->id == r) {
           const double rx = agents[r].x, ry = agents[r].y;
           const WallGrid::Spot& to = (next++)->spot;
-          if (gather ? grid_.meets_gathered(sx, sy, rx, ry, from, to) : grid_.meets(sx, sy, rx, ry, from, to, 1) > 0) continue;
+          if (gather ? grid_.meets_gathered(sx, sy, rx, ry, from, to, w.probe) : grid_.meets(sx, sy, rx, ry, from, to, w.probe, 1) > 0)
+            continue;
         }
-        visible_.push_back(r);
+        w.visible.push_back(r);
       }
-      if (visible_.size() < receivers.size()) table.restrict_to(s, visible_);
+      if (w.visible.size() < receivers.size()) table.restrict_to(s, w.visible);
     }
   }
 
-  // Blocking walls are found in updateFilter(); forward() then does nothing. Weakening ones
-  // are counted in forward() with the grid's look-up marks, which are shared.
+  // Blocking walls are found in updateRows(); forward() then does nothing. Weakening ones are
+  // counted in forward() with the first worker's probe, which is shared.
   bool concurrent_senders() const override { return !wall_loss_; }
   void forward(const ascari::MessageInfo& message, AgentId receiver, ascari::Verdict& verdict) override {
     if (!wall_loss_ || !built_ || message.sender >= agents_.size() || receiver >= agents_.size()) return;
     if (!placed(message.sender) || !placed(receiver)) return;
     const ascari::AgentView &s = agents_[message.sender], &r = agents_[receiver];
-    if (const std::size_t walls = grid_.meets(s.x, s.y, r.x, r.y, grid_.spot(s.x, s.y), grid_.spot(r.x, r.y)))
+    if (const std::size_t walls = grid_.meets(s.x, s.y, r.x, r.y, grid_.spot(s.x, s.y), grid_.spot(r.x, r.y), workers_[0].probe))
       verdict.attenuate(*wall_loss_ * static_cast<double>(walls));
   }
 
@@ -263,13 +282,20 @@ private:
   WallGrid grid_;
   bool built_ = false;
   std::optional<double> wall_loss_;  // dB per wall; none: walls block
+  bool blocking_ = false;  // this step: walls block (there are some, and no wall_loss)
   std::span<const ascari::AgentView> agents_;
-  std::vector<AgentId> visible_;
   struct PlacedReceiver {
     AgentId id;
     WallGrid::Spot spot;
   };
-  std::vector<PlacedReceiver> placed_receivers_;  // of the sender at hand, in its row's order
+  // What one thread's rows write, on a cache line of its own: workers writing next to each
+  // other would slow each other down.
+  struct alignas(64) Worker {
+    WallGrid::Probe probe;
+    std::vector<AgentId> visible;
+    std::vector<PlacedReceiver> placed_receivers;  // of the sender at hand, in its row's order
+  };
+  std::vector<Worker> workers_;  // one per worker of updateRows(); the first also forward()'s
 };
 
 }  // namespace

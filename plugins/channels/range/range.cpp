@@ -32,8 +32,8 @@
 // cell is the median radius, kept large enough that the grid has O(N) cells: each update
 // writes the agents' positions in place and moves only those that changed cell, and lays the
 // grid out again (a counting sort, O(N + cells)) only when that would be cheaper or the grid
-// no longer fits the agents (no allocation once warm). Each circle then scans only the cells it
-// overlaps, senders taken in grid order so that the scans stay in cache. With N agents at
+// no longer fits the agents (no allocation once warm). Each sender's circle then scans only the
+// cells it overlaps, the senders spread over the server's threads (updateRows). With N agents at
 // constant density the update is O(N), not O(N^2): 10,000 agents with circle(10) in
 // 1 km x 1 km (about 3 neighbours each) take about 1 ms per update on a 2-core VM, against
 // about 230 ms for all pairs. `receiver`, `both` with unbounded agents, and `either` also
@@ -140,6 +140,7 @@ public:
 
   // The placed agents, cell by cell (neighbours in space are mostly neighbours here).
   std::span<const Entry> entries() const { return std::span<const Entry>(entries_).first(start_[parking()]); }
+  const Entry& entry(AgentId a) const { return entries_[slot_of_[a]]; }
 
   // Writes to `out` (room for every placed agent) the ids of the placed agents within r of
   // (x, y) (r finite, >= 0) and, with OwnRadius, whose own radius reaches (x, y) too; returns
@@ -271,6 +272,18 @@ private:
   std::vector<Move> moves_;             // an update's agents that changed cell
 };
 
+// What one worker's rows need: a look-up's room for everyone, and the rows being made. On a
+// cache line of its own: workers writing next to each other would slow each other down.
+struct alignas(64) Scratch {
+  std::vector<AgentId> near, list, tmp;
+  void reserve(std::size_t n) {
+    if (near.size() >= n) return;
+    near.resize(n);
+    list.reserve(n);
+    tmp.reserve(n);
+  }
+};
+
 class Range : public ascari::FilterModule {
 public:
   static ascari::PluginDescription describe() {
@@ -302,12 +315,15 @@ public:
     reserve(setup.agents);
   }
 
-  // Decides everything in updateFilter(): its receive() and forward() are the defaults, no-ops.
+  // Decides everything in updateFilter() and updateRows(): its receive() and forward() are the
+  // defaults, no-ops.
   bool concurrent_senders() const override { return true; }
 
-  void updateFilter(const ascari::AgentStates& states, ascari::FilterTable& table) override {
+  // The grid and the inverse lists; the senders' rows are updateRows()'.
+  void updateFilter(const ascari::AgentStates& states, ascari::FilterTable& /*table*/) override {
     const std::span<const ascari::AgentView> agents = states.agents;
     const std::size_t n = agents.size();
+    restricting_ = false;
     reserve(n);
     classify(agents);
     if (placed_.empty()) return;  // nobody can be placed: nobody is restricted
@@ -317,41 +333,47 @@ public:
     const Area area = parameters_.area;
     const bool inverted = area == Area::receiver || area == Area::either || (area == Area::both && !unbounded_.empty());
     if (inverted) invert(n);
+    scratch_.resize(std::max<std::size_t>(scratch_.size(), states.workers));
+    for (Scratch& w : scratch_) w.reserve(n);
+    restricting_ = true;
+  }
 
-    // Only this step's senders need their rows. They are taken in grid order rather than id
-    // order: consecutive look-ups then touch the same few cells, which keeps them in cache.
-    sending_.assign(n, 0);
-    for (AgentId s : states.senders)
-      if (s < n) sending_[s] = 1;
-    for (const Grid::Entry& e : grid_.entries()) {
-      const AgentId s = e.id;
-      if (!sending_[s]) continue;
+  // A sender's row reads the grid and the inverse lists, which updateFilter() made, and writes
+  // the worker's scratch.
+  bool rows_per_sender() const override { return true; }
+  void updateRows(const ascari::AgentStates& states, std::span<const AgentId> senders, unsigned worker,
+                  ascari::FilterTable& table) override {
+    if (!restricting_) return;
+    const std::size_t n = states.agents.size();
+    Scratch& w = scratch_[worker];
+    for (AgentId s : senders) {
+      if (s >= n || !placeable(states.agents[s])) continue;  // not in the grid: not restricted
+      const Grid::Entry& e = grid_.entry(s);
       const bool bounded = std::isfinite(e.radius);
-      switch (area) {
+      switch (parameters_.area) {
         case Area::sender:
           if (!bounded) continue;  // reaches everyone
-          merge_into(list_, near(e, false), unplaced_);
+          merge_into(w.list, near(e, false, w), unplaced_);
           break;
         case Area::receiver:
-          merge_into(list_, heard_by(s), global_);
+          merge_into(w.list, heard_by(s), global_);
           break;
         case Area::both:
           if (bounded) {
-            merge_into(list_, near(e, true), unplaced_);
+            merge_into(w.list, near(e, true, w), unplaced_);
           } else {
-            merge_into(list_, heard_by(s), global_);
+            merge_into(w.list, heard_by(s), global_);
           }
           break;
         case Area::either:
           if (!bounded) continue;  // reaches everyone
-          merge_into(tmp_, near(e, false), heard_by(s));
-          merge_into(list_, tmp_, global_);
+          merge_into(w.tmp, near(e, false, w), heard_by(s));
+          merge_into(w.list, w.tmp, global_);
           break;
       }
-      if (list_.size() == n) continue;  // everyone after all
-      table.restrict_to(s, list_);
+      if (w.list.size() == n) continue;  // everyone after all
+      table.restrict_to(s, w.list);
     }
-    // Unplaced senders stay unrestricted.
   }
 
 private:
@@ -363,10 +385,7 @@ private:
     unbounded_.reserve(n);
     global_.reserve(n);
     radii_.reserve(n);
-    near_.resize(n);  // a look-up's scratch: room for everyone
-    list_.reserve(n);
-    tmp_.reserve(n);
-    sending_.reserve(n);
+    near_.resize(n);
     heard_start_.reserve(n + 1);
     heard_.reserve(4 * n);
     pairs_.reserve(4 * n);
@@ -411,8 +430,8 @@ private:
   }
 
   // The placed agents within v's radius (and within their own when `both_radii`), sorted.
-  std::span<const AgentId> near(const Grid::Entry& v, bool both_radii) {
-    AgentId* out = near_.data();
+  std::span<const AgentId> near(const Grid::Entry& v, bool both_radii, Scratch& w) const {
+    AgentId* out = w.near.data();
     const std::size_t count =
         both_radii ? grid_.collect<true>(v.x, v.y, v.radius, out) : grid_.collect<false>(v.x, v.y, v.radius, out);
     sort_short(out, count);
@@ -492,9 +511,9 @@ private:
   std::vector<double> radii_;
   std::vector<AgentId> cell_placed_;  // placed_ when cell_ was computed
   double cell_ = 1.0;
-  std::vector<AgentId> near_;  // scratch of size n for look-ups
-  std::vector<AgentId> list_, tmp_;
-  std::vector<std::uint8_t> sending_;  // per agent: it sends this step
+  std::vector<AgentId> near_;  // invert()'s look-ups, room for everyone
+  std::vector<Scratch> scratch_;  // per worker of updateRows()
+  bool restricting_ = false;      // this step's updateFilter() left rows to restrict
   std::vector<std::uint32_t> heard_start_;
   std::vector<AgentId> heard_;
   std::vector<Pair> pairs_;

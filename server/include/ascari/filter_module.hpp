@@ -52,6 +52,9 @@ struct AgentStates {
   // so a stage may skip everyone else.
   std::span<const AgentId> senders;
   std::span<const Wall> walls;  // static: the same at every step
+  // How many threads may call FilterModule::updateRows() at once this step (its `worker` is
+  // below this): a stage sizes its scratch per worker from it in updateFilter().
+  unsigned workers = 1;
 };
 
 // Who may hear whom this step, per sender: everyone (the default) or a sorted list. A stage
@@ -143,6 +146,18 @@ public:
   }
 
 private:
+  friend class MessageRouter;
+  // While the server has stages' updateRows() restrict rows on several threads at once, own()
+  // marks rows held (2) without adding to touched_, which only the server's thread does after.
+  void share_rows() { sharing_ = true; }
+  void end_sharing(std::span<const AgentId> senders) {
+    sharing_ = false;
+    for (AgentId s : senders)
+      if (restricted_[s] == 2) {
+        restricted_[s] = 1;
+        touched_.push_back(s);
+      }
+  }
   // The table whose row of `sender` counts: this one or one before; null when it reaches everyone.
   const FilterTable* holder(AgentId sender) const {
     const FilterTable* t = this;
@@ -151,14 +166,19 @@ private:
   }
   void own(AgentId sender, std::span<const AgentId> receivers) {
     receivers_[sender].assign(receivers.begin(), receivers.end());
+    if (sharing_) {
+      restricted_[sender] = 2;
+      return;
+    }
     restricted_[sender] = 1;
     touched_.push_back(sender);
   }
 
-  std::vector<std::uint8_t> restricted_;  // per sender: 1 when this table holds its row
+  std::vector<std::uint8_t> restricted_;  // per sender: not 0 when this table holds its row
   std::vector<std::vector<AgentId>> receivers_;
   std::vector<AgentId> touched_;  // the senders whose restricted_ is 1
   const FilterTable* before_ = nullptr;  // where the other rows are read; null: they reach everyone
+  bool sharing_ = false;
 };
 
 // One message passing through the chain.
@@ -249,6 +269,17 @@ public:
   virtual void change(const Parameters& /*changed*/) { throw std::runtime_error("its parameters cannot change during a run"); }
   // Before messages are routed in a step: restrict `table` from the agents' states.
   virtual void updateFilter(const AgentStates& /*states*/, FilterTable& /*table*/) {}
+  // For a stage whose rows are each its sender's own (a sender's row depends only on the states
+  // and on the row the stages before left for that sender): the per-sender part of restricting
+  // the table, which the server spreads over its threads. After updateFilter() (which then does
+  // only what every row needs, such as an index of the positions), the server calls it for parts
+  // of states.senders in turn, on several threads at once: it may restrict only the rows of
+  // `senders`, and must touch nothing another worker's call would, except to read. `worker`
+  // (below states.workers) tells the calls of one thread apart, for scratch kept per worker.
+  // Called only when rows_per_sender() says so.
+  virtual void updateRows(const AgentStates& /*states*/, std::span<const AgentId> /*senders*/, unsigned /*worker*/,
+                          FilterTable& /*table*/) {}
+  virtual bool rows_per_sender() const { return false; }
   // Once per message entering this stage.
   virtual void receive(const MessageInfo& /*message*/, Verdict& /*verdict*/) {}
   // Once per message and receiver reaching this stage.
