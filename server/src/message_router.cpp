@@ -175,7 +175,7 @@ std::string_view MessageRouter::type_name(std::uint64_t hash) {
 }
 
 void MessageRouter::drop(const Chain& chain, const MessageInfo& message, AgentId receiver, std::size_t k, std::string_view reason,
-                         double rssi) {
+                         const Reception& link) {
   const std::size_t stage = chain.first_stage + k;
   ++stats_.dropped;
   ++stats_.agents[message.sender].dropped;
@@ -187,7 +187,7 @@ void MessageRouter::drop(const Chain& chain, const MessageInfo& message, AgentId
   if (keep_events_)
     events_.push_back({MessageEvent::Kind::dropped, message.id, message.sender, receiver, message.topic, message.type_name,
                        message.bytes.size(), message.sent_step, message.sent_step, static_cast<int>(stage), known->first,
-                       reception(message.sender, receiver, rssi)});
+                       link});
 }
 
 Reception MessageRouter::reception(AgentId sender, AgentId receiver, double rssi) const {
@@ -358,6 +358,10 @@ void MessageRouter::evaluate_one(Evaluation& e, std::vector<Candidate>& candidat
     }
   }
   e.message_delay = message_delay;
+  // Here rather than when committing: the receivers' states are read on every thread. A
+  // receiver the filter excluded never had a link, whatever RSSI the whole message carried.
+  for (Candidate& c : mine)
+    if (c.alive || keep_events_) c.link = reception(sender, c.receiver, c.filtered ? Reception::unknown : c.rssi);
 }
 
 void MessageRouter::commit_route(std::vector<Mailbox>& mailboxes) {
@@ -384,16 +388,16 @@ void MessageRouter::commit_one(const Evaluation& e, std::span<const Candidate> c
                        routing_step_, -1, {}, {}});
   const Chain& chain = *e.chain;
   for (const Candidate& c : candidates)
-    if (c.filtered) drop(chain, info, c.receiver, c.dropped_by, c.reason);
+    if (c.filtered) drop(chain, info, c.receiver, c.dropped_by, c.reason, c.link);
   for (std::size_t k = 0; k < chain.stages.size(); ++k)
     for (const Candidate& c : candidates)
-      if (!c.alive && !c.filtered && c.dropped_by == k) drop(chain, info, c.receiver, k, c.reason, c.rssi);
+      if (!c.alive && !c.filtered && c.dropped_by == k) drop(chain, info, c.receiver, k, c.reason, c.link);
   const double dt = world_->time_step;
   for (const Candidate& c : candidates) {
     if (!c.alive) continue;
     const double total = c.delay + e.message_delay;
     const auto steps = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(std::max(0.0, total) / dt)));
-    schedule_.add(routing_step_ + steps, {c.receiver, stored, info.id, reception(sender, c.receiver, c.rssi)});
+    schedule_.add(routing_step_ + steps, {c.receiver, stored, info.id, c.link});
     ++stats_.in_flight;
   }
 }

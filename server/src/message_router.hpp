@@ -142,6 +142,9 @@ private:
     bool filtered = false;   // a directed message's receiver that a filter excluded
     std::uint32_t dropped_by = 0;  // when not alive: the stage
     std::string_view reason = {};
+    // After the stages: what the receiver learns of the link, or would have (for a drop's
+    // event; only when events are kept).
+    Reception link = {};
   };
 
 
@@ -196,7 +199,7 @@ private:
   std::string_view kept_reason(unsigned worker, std::string_view reason);
   void commit_one(const Evaluation& e, std::span<const Candidate> candidates);
   void drop(const Chain& chain, const MessageInfo& message, AgentId receiver, std::size_t stage, std::string_view reason,
-            double rssi = Reception::unknown);
+            const Reception& link);
   std::string failure_text(std::size_t chain, std::size_t stage, std::uint64_t step, const char* what) const;
   Chain& chain_of(std::uint32_t topic);
   // A stage's exception as a ChannelError naming the stage and the step.
