@@ -874,12 +874,11 @@ TEST(Radio, EveryParameterCanChange) {
   EXPECT_LT(radio_losses(*radio, 20, 20, 2000).lost, 1.0);
 }
 
-// Decision by decision, the radio follows its documented formula with its three draws per
-// message and link (LinkRandom with the stage's seed), over distances from 0 to beyond the
-// sensitivity and sizes from 0 to 5000 bytes: clean links, noisy links, lost links.
-TEST(Radio, EachDecisionIsTheFormulasWithItsDraws) {
+void each_decision_is_the_formulas(bool qpsk) {
+  SCOPED_TRACE(qpsk ? "qpsk" : "bpsk");
   const std::uint64_t seed = 11;
-  auto radio = stage("radio", {{"exponent", "3"}, {"shadowing", "5"}, {"noise_floor", "-90"}, {"sensitivity", "-97"}}, seed);
+  auto radio = stage("radio", {{"exponent", "3"}, {"shadowing", "5"}, {"noise_floor", "-90"}, {"sensitivity", "-97"},
+                               {"modulation", qpsk ? "qpsk" : "bpsk"}}, seed);
   LinkRandom random(seed);
   const std::size_t n = 40;
   World w(n);
@@ -903,7 +902,8 @@ TEST(Radio, EachDecisionIsTheFormulasWithItsDraws) {
       const double power = -40 - 10.0 * 3 * std::log10(std::max(d, 1.0)) -
                            5 * std::sqrt(-2.0 * std::log1p(-u1)) * std::cos(2.0 * 3.141592653589793 * u2);
       const double snr = std::pow(10.0, (power + 90) / 10.0);
-      const double per = -std::expm1(8.0 * (static_cast<double>(bytes) + 16) * std::log1p(-0.5 * std::erfc(std::sqrt(snr))));
+      const double ber = 0.5 * std::erfc(std::sqrt(qpsk ? snr / 2 : snr));
+      const double per = -std::expm1(8.0 * (static_cast<double>(bytes) + 16) * std::log1p(-ber));
       const char* expected = power < -97 ? "below sensitivity" : u3 < per ? "packet error" : "";
       Verdict v;
       radio->forward(m, r, v);
@@ -915,6 +915,14 @@ TEST(Radio, EachDecisionIsTheFormulasWithItsDraws) {
   }
   EXPECT_GT(lost, pairs / 10);
   EXPECT_LT(lost, pairs * 9 / 10);
+}
+
+// Decision by decision, the radio follows its documented formula with its three draws per
+// message and link (LinkRandom with the stage's seed), over distances from 0 to beyond the
+// sensitivity and sizes from 0 to 5000 bytes: clean links, noisy links, lost links. (It
+// settles most decisions without computing the packet error rate: never otherwise.)
+TEST(Radio, EachDecisionIsTheFormulasWithItsDraws) {
+  for (const bool qpsk : {false, true}) each_decision_is_the_formulas(qpsk);
 }
 
 // ---------------------------------------------------------------------------------------

@@ -110,6 +110,7 @@ public:
     }
     parameters_ = r;
     find_clean_snrs();
+    tabulate_bit_errors();
   }
 
   // Only the positions: which links pass depends on each message's draw and size.
@@ -136,7 +137,7 @@ public:
     // Above the clean SNR the packet error rate is below 2^-53 and u3, a multiple of 2^-53,
     // is below it only when it is 0: then the rate need not be computed.
     if (snr_db >= clean_snr_db_[static_cast<std::size_t>(std::bit_width(bytes))] && u3 != 0) return;
-    if (u3 < packet_error_rate(snr_db, bytes)) verdict.drop("packet error");
+    if (packet_error(snr_db, bytes, u3)) verdict.drop("packet error");
   }
 
 private:
@@ -144,11 +145,34 @@ private:
     const RadioParameters& r = parameters_;
     return r.tx_power - r.reference_loss - 10.0 * r.exponent * std::log10(std::max(d, r.reference_distance) / r.reference_distance);
   }
-  double packet_error_rate(double snr_db, std::size_t bytes) const {
+  double bit_error_rate(double snr_db) const {
     const double snr = std::pow(10.0, snr_db / 10.0);
-    const double ber = 0.5 * std::erfc(std::sqrt(parameters_.modulation == Modulation::bpsk ? snr : snr / 2.0));
-    const double bits = 8.0 * (static_cast<double>(bytes) + parameters_.overhead);
-    return -std::expm1(bits * std::log1p(-ber));  // 1 - (1 - ber)^bits, accurate for tiny ber
+    return 0.5 * std::erfc(std::sqrt(parameters_.modulation == Modulation::bpsk ? snr : snr / 2.0));
+  }
+  double bits(std::size_t bytes) const { return 8.0 * (static_cast<double>(bytes) + parameters_.overhead); }
+  double packet_error_rate(double snr_db, std::size_t bytes) const {
+    return -std::expm1(bits(bytes) * std::log1p(-bit_error_rate(snr_db)));  // 1 - (1 - ber)^bits, accurate for tiny ber
+  }
+  // Whether draw u makes a packet error: u < packet_error_rate(snr_db, bytes), always the same
+  // answer, mostly without computing the rate. u < 1 - (1 - ber)^bits exactly when log1p(-u) >
+  // bits log1p(-ber), and log1p(-ber) rises with the SNR: between two points of the table it
+  // lies between theirs. Only a draw within a relative 1e-9 of that bracket's ends (far more
+  // than the few ulps by which the computed functions stray from monotone) is computed in full.
+  bool packet_error(double snr_db, std::size_t bytes, double u) const {
+    const double at = (snr_db - table_low_db) / table_step_db;
+    if (at >= 0 && at < static_cast<double>(log_pass_per_bit_.size() - 1)) {
+      const auto i = static_cast<std::size_t>(at);
+      const double log_pass = std::log1p(-u), b = bits(bytes);
+      const double lowest = b * log_pass_per_bit_[i], highest = b * log_pass_per_bit_[i + 1];  // both <= 0
+      constexpr double margin = 1e-9;
+      if (log_pass > highest * (1 - margin)) return true;
+      if (log_pass < lowest * (1 + margin)) return false;
+    }
+    return u < packet_error_rate(snr_db, bytes);
+  }
+  void tabulate_bit_errors() {
+    for (std::size_t i = 0; i < log_pass_per_bit_.size(); ++i)
+      log_pass_per_bit_[i] = std::log1p(-bit_error_rate(table_low_db + table_step_db * static_cast<double>(i)));
   }
   // clean_snr_db_[k]: an SNR (dB) above which every message of fewer than 2^k bytes has a
   // packet error rate, as packet_error_rate() computes it, below 2^-53. With b bits (at
@@ -167,6 +191,10 @@ private:
 
   RadioParameters parameters_;
   std::array<double, 65> clean_snr_db_{};  // by std::bit_width(bytes)
+  // log1p(-BER) at SNRs from table_low_db up, every table_step_db: -20 to 30 dB, where the
+  // rate goes from near 1/2 to 0 (below, the rate is computed in full; above, it is clean).
+  static constexpr double table_low_db = -20, table_step_db = 0.05;
+  std::array<double, 1001> log_pass_per_bit_{};
   ascari::LinkRandom random_;
   std::span<const ascari::AgentView> agents_;
 };
