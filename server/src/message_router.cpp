@@ -174,20 +174,37 @@ std::string_view MessageRouter::type_name(std::uint64_t hash) {
   return type_names_.emplace_back(hash, topics_->type_name(hash)).second;
 }
 
-void MessageRouter::drop(const Chain& chain, const MessageInfo& message, AgentId receiver, std::size_t k, std::string_view reason,
-                         const Reception& link) {
-  const std::size_t stage = chain.first_stage + k;
-  ++stats_.dropped;
-  ++stats_.agents[message.sender].dropped;
-  ++stats_.stages[stage].dropped;
-  auto& reasons = stats_.stages[stage].reasons;
-  auto known = reasons.find(reason);
-  if (known == reasons.end()) known = reasons.emplace(std::string(reason), 0).first;
-  ++known->second;
-  if (keep_events_)
-    events_.push_back({MessageEvent::Kind::dropped, message.id, message.sender, receiver, message.topic, message.type_name,
-                       message.bytes.size(), message.sent_step, message.sent_step, static_cast<int>(stage), known->first,
-                       link});
+void MessageRouter::count_drops(Evaluation& e, std::span<const Candidate> candidates, std::vector<DropCount>& drops) {
+  const std::size_t first_stage = e.chain->first_stage;
+  e.dropped = 0;
+  for (const Candidate& c : candidates) {
+    if (c.alive) continue;
+    ++e.dropped;
+    const std::size_t stage = first_stage + c.dropped_by;
+    // A worker keeps one copy of each reason: its views compare by address.
+    auto known = std::find_if(drops.begin(), drops.end(),
+                              [&](const DropCount& d) { return d.stage == stage && d.reason.data() == c.reason.data(); });
+    if (known == drops.end()) known = drops.insert(drops.end(), {stage, c.reason, 0});
+    ++known->count;
+  }
+}
+
+void MessageRouter::add_drops(std::span<const DropCount> drops) {
+  for (const DropCount& d : drops) {
+    stats_.dropped += d.count;
+    StageStats& stage = stats_.stages[d.stage];
+    stage.dropped += d.count;
+    auto known = stage.reasons.find(d.reason);
+    if (known == stage.reasons.end()) known = stage.reasons.emplace(std::string(d.reason), 0).first;
+    known->second += d.count;
+  }
+}
+
+void MessageRouter::drop_event(const MessageInfo& message, const Candidate& c, std::size_t stage) {
+  const auto& reasons = stats_.stages[stage].reasons;
+  events_.push_back({MessageEvent::Kind::dropped, message.id, message.sender, c.receiver, message.topic, message.type_name,
+                     message.bytes.size(), message.sent_step, message.sent_step, static_cast<int>(stage),
+                     reasons.find(c.reason)->first, c.link});
 }
 
 Reception MessageRouter::reception(AgentId sender, AgentId receiver, double rssi) const {
@@ -252,6 +269,7 @@ bool MessageRouter::prepare_route(std::vector<Mailbox>& mailboxes, const StateDa
   scratch_.resize(std::max<std::size_t>(scratch_.size(), spread.workers()));
   for (WorkerScratch& w : scratch_) {
     w.candidates.clear();
+    w.drops.clear();
     w.reasons.clear();  // the last step's were copied when it was committed
   }
   return true;
@@ -272,6 +290,7 @@ void MessageRouter::evaluate(unsigned worker, std::size_t begin, std::size_t end
       return;
     }
     e.count = static_cast<std::uint32_t>(candidates.size() - e.first);
+    count_drops(e, std::span<const Candidate>(candidates).subspan(e.first, e.count), scratch_[worker].drops);
   }
 }
 
@@ -360,15 +379,27 @@ void MessageRouter::evaluate_one(Evaluation& e, std::vector<Candidate>& candidat
   e.message_delay = message_delay;
   // Here rather than when committing: the receivers' states are read on every thread. A
   // receiver the filter excluded never had a link, whatever RSSI the whole message carried.
-  for (Candidate& c : mine)
+  const double dt = world_->time_step;
+  for (Candidate& c : mine) {
     if (c.alive || keep_events_) c.link = reception(sender, c.receiver, c.filtered ? Reception::unknown : c.rssi);
+    const double total = c.delay + message_delay;
+    if (c.alive) c.due_in = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(std::max(0.0, total) / dt)));
+  }
 }
 
 void MessageRouter::commit_route(std::vector<Mailbox>& mailboxes) {
-  for (const Evaluation& e : evaluations_) {
-    if (!e.error.empty()) throw ChannelError(e.error);
-    commit_one(e, std::span<const Candidate>(scratch_[e.worker].candidates).subspan(e.first, e.count));
+  const auto candidates = [&](const Evaluation& e) {
+    return std::span<const Candidate>(scratch_[e.worker].candidates).subspan(e.first, e.count);
+  };
+  const auto failed = std::find_if(evaluations_.begin(), evaluations_.end(), [](const Evaluation& e) { return !e.error.empty(); });
+  if (failed != evaluations_.end()) {
+    // Other threads went on after it: only what came before it counts, as on one thread.
+    for (WorkerScratch& w : scratch_) w.drops.clear();
+    for (auto e = evaluations_.begin(); e != failed; ++e) count_drops(*e, candidates(*e), scratch_[0].drops);
   }
+  for (const WorkerScratch& w : scratch_) add_drops(w.drops);
+  for (auto e = evaluations_.begin(); e != failed; ++e) commit_one(*e, candidates(*e));
+  if (failed != evaluations_.end()) throw ChannelError(failed->error);
   for (AgentId i : sending_) mailboxes[i].outbox.clear();
 }
 
@@ -386,18 +417,18 @@ void MessageRouter::commit_one(const Evaluation& e, std::span<const Candidate> c
   if (keep_events_)
     events_.push_back({MessageEvent::Kind::sent, info.id, sender, sender, info.topic, info.type_name, info.bytes.size(), routing_step_,
                        routing_step_, -1, {}, {}});
-  const Chain& chain = *e.chain;
-  for (const Candidate& c : candidates)
-    if (c.filtered) drop(chain, info, c.receiver, c.dropped_by, c.reason, c.link);
-  for (std::size_t k = 0; k < chain.stages.size(); ++k)
+  stats_.agents[sender].dropped += e.dropped;
+  if (keep_events_) {
+    const Chain& chain = *e.chain;
     for (const Candidate& c : candidates)
-      if (!c.alive && !c.filtered && c.dropped_by == k) drop(chain, info, c.receiver, k, c.reason, c.link);
-  const double dt = world_->time_step;
+      if (c.filtered) drop_event(info, c, chain.first_stage + c.dropped_by);
+    for (std::size_t k = 0; k < chain.stages.size(); ++k)
+      for (const Candidate& c : candidates)
+        if (!c.alive && !c.filtered && c.dropped_by == k) drop_event(info, c, chain.first_stage + k);
+  }
   for (const Candidate& c : candidates) {
     if (!c.alive) continue;
-    const double total = c.delay + e.message_delay;
-    const auto steps = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(std::max(0.0, total) / dt)));
-    schedule_.add(routing_step_ + steps, {c.receiver, stored, info.id, c.link});
+    schedule_.add(routing_step_ + c.due_in, {c.receiver, stored, info.id, c.link});
     ++stats_.in_flight;
   }
 }

@@ -145,6 +145,13 @@ private:
     // After the stages: what the receiver learns of the link, or would have (for a drop's
     // event; only when events are kept).
     Reception link = {};
+    std::uint64_t due_in = 0;  // when alive: steps from sending to delivery (at least 1)
+  };
+  // How many receivers a stage dropped for one reason (a view into the worker's kept reasons).
+  struct DropCount {
+    std::size_t stage;  // in MessageStats::stages
+    std::string_view reason;
+    std::uint64_t count;
   };
 
 
@@ -181,6 +188,7 @@ private:
     unsigned worker = 0;
     std::uint32_t first = 0, count = 0;  // in scratch_[worker].candidates
     double message_delay = 0;
+    std::uint32_t dropped = 0;  // receivers the stages dropped
     std::string error;  // a stage failed: the ChannelError's text (nothing after it was evaluated)
   };
 
@@ -197,9 +205,11 @@ private:
   // with the stage in `stage`.
   void evaluate_one(Evaluation& e, std::vector<Candidate>& candidates, std::size_t& stage);
   std::string_view kept_reason(unsigned worker, std::string_view reason);
+  // Counted while evaluating, on the threads; added into stats_ when committing.
+  static void count_drops(Evaluation& e, std::span<const Candidate> candidates, std::vector<DropCount>& drops);
+  void add_drops(std::span<const DropCount> drops);
   void commit_one(const Evaluation& e, std::span<const Candidate> candidates);
-  void drop(const Chain& chain, const MessageInfo& message, AgentId receiver, std::size_t stage, std::string_view reason,
-            const Reception& link);
+  void drop_event(const MessageInfo& message, const Candidate& c, std::size_t stage);
   std::string failure_text(std::size_t chain, std::size_t stage, std::uint64_t step, const char* what) const;
   Chain& chain_of(std::uint32_t topic);
   // A stage's exception as a ChannelError naming the stage and the step.
@@ -241,6 +251,7 @@ private:
   struct alignas(64) WorkerScratch {
     std::vector<Candidate> candidates;
     std::deque<std::string> reasons;  // the drop reasons it met this step (a deque: they stay where they are)
+    std::vector<DropCount> drops;     // this step's
   };
   std::vector<WorkerScratch> scratch_;  // per worker
   std::vector<Evaluation> evaluations_;             // the step's messages, in sending order

@@ -18,7 +18,7 @@ PluginLoader plugins() { return PluginLoader({ASCARI_TEST_PLUGIN_DIR, ASCARI_PLU
 
 // Two teams of static beacons close together, everyone in reach of everyone: team a sends on
 // topic `telemetry`, team b on the beacon's default topic `beacon`; a broadcast every 0.05 s.
-std::string teams(const std::string& communication) {
+std::string teams(const std::string& communication, int count = 3) {
   return R"(
 WORLD:
   TIME_STEP: 0.01
@@ -29,8 +29,8 @@ WORLD:
     control_commands: [v, w]
     DYNAMIC_MAP: {x: 'v*cos(theta)', y: 'v*sin(theta)', theta: 'w'}
   AGENTS:
-  - {agent: a, COUNT: 3, BEHAVIOR: bot, CONTROLLER: beacon, INITIAL: {x: 'i', y: 0, theta: 0}, period: 0.05, topic: telemetry}
-  - {agent: b, COUNT: 3, BEHAVIOR: bot, CONTROLLER: beacon, INITIAL: {x: 'i', y: 1, theta: 0}, period: 0.05}
+  - {agent: a, COUNT: )" + std::to_string(count) + R"(, BEHAVIOR: bot, CONTROLLER: beacon, INITIAL: {x: 'i', y: 0, theta: 0}, period: 0.05, topic: telemetry}
+  - {agent: b, COUNT: )" + std::to_string(count) + R"(, BEHAVIOR: bot, CONTROLLER: beacon, INITIAL: {x: 'i', y: 1, theta: 0}, period: 0.05}
   COMMUNICATION:
 )" + communication;
 }
@@ -298,10 +298,14 @@ TEST(ChannelFailures, AFailingStageNamesItselfItsChainAndTheStep) {
   EXPECT_EQ(error, "channel 'throwing_channel' (stage 2 of COMMUNICATION: telemetry) failed at step 30: the channel model broke");
 }
 
-// On several threads, the same error, after the same messages were counted.
+// On several threads, the same error, after the same messages were counted, and the same
+// drops: with 400 senders at step 30 the threads evaluate team b's (on the default chain, after
+// team a's in sending order) while the first of team a's fails; those do not count.
 TEST(ChannelFailures, AFailingStageOnThreadsIsReportedAsOnOne) {
-  const WorldConfig world = parse_world(
-      teams("    telemetry:\n    - plugin: ideal\n    - {plugin: throwing_channel, at_step: 30, concurrent: 1}\n"), "topics.yaml", {});
+  const WorldConfig world = parse_world(teams("    default:\n    - {plugin: drop, probability: 0.5}\n"
+                                              "    telemetry:\n    - {plugin: throwing_channel, at_step: 30, concurrent: 1}\n",
+                                              200),
+                                        "topics.yaml", {});
   const auto failure = [&](unsigned threads) {
     PluginLoader p = plugins();
     Engine engine(world, p, threads);
@@ -310,12 +314,13 @@ TEST(ChannelFailures, AFailingStageOnThreadsIsReportedAsOnOne) {
       for (; k < 100; ++k) engine.step();
     } catch (const ChannelError& e) {
       const MessageStats& s = engine.message_stats();
-      return std::to_string(k) + ": " + e.what() + " (" + std::to_string(s.sent) + " sent, " + std::to_string(s.delivered) + " delivered)";
+      return std::to_string(k) + ": " + e.what() + " (" + std::to_string(s.sent) + " sent, " + std::to_string(s.delivered) +
+             " delivered, " + std::to_string(s.dropped) + " dropped)";
     }
     return std::string("no error");
   };
   const std::string one = failure(1);
-  EXPECT_EQ(one.rfind("30: channel 'throwing_channel' (stage 2 of COMMUNICATION: telemetry) failed at step 30: the channel model broke", 0), 0u)
+  EXPECT_EQ(one.rfind("30: channel 'throwing_channel' (stage 1 of COMMUNICATION: telemetry) failed at step 30: the channel model broke", 0), 0u)
       << one;
   EXPECT_EQ(failure(3), one);
 }
