@@ -376,7 +376,6 @@ void MessageRouter::evaluate_one(Evaluation& e, std::vector<Candidate>& candidat
       }
     }
   }
-  e.message_delay = message_delay;
   // Here rather than when committing: the receivers' states are read on every thread. A
   // receiver the filter excluded never had a link, whatever RSSI the whole message carried.
   const double dt = world_->time_step;

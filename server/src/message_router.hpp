@@ -147,7 +147,8 @@ private:
     Reception link = {};
     std::uint64_t due_in = 0;  // when alive: steps from sending to delivery (at least 1)
   };
-  // How many receivers a stage dropped for one reason (a view into the worker's kept reasons).
+  // How many receivers a stage dropped for one reason (the worker's kept copy of it, or the
+  // router's own "filtered").
   struct DropCount {
     std::size_t stage;  // in MessageStats::stages
     std::string_view reason;
@@ -187,7 +188,6 @@ private:
     std::string_view topic, type;
     unsigned worker = 0;
     std::uint32_t first = 0, count = 0;  // in scratch_[worker].candidates
-    double message_delay = 0;
     std::uint32_t dropped = 0;  // receivers the stages dropped
     std::string error;  // a stage failed: the ChannelError's text (nothing after it was evaluated)
   };
