@@ -290,7 +290,7 @@ void MessageRouter::evaluate(unsigned worker, std::size_t begin, std::size_t end
       return;
     }
     e.count = static_cast<std::uint32_t>(candidates.size() - e.first);
-    count_drops(e, std::span<const Candidate>(candidates).subspan(e.first, e.count), scratch_[worker].drops);
+    count_drops(e, candidates_of(e), scratch_[worker].drops);
   }
 }
 
@@ -381,23 +381,21 @@ void MessageRouter::evaluate_one(Evaluation& e, std::vector<Candidate>& candidat
   const double dt = world_->time_step;
   for (Candidate& c : mine) {
     if (c.alive || keep_events_) c.link = reception(sender, c.receiver, c.filtered ? Reception::unknown : c.rssi);
-    const double total = c.delay + message_delay;
-    if (c.alive) c.due_in = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(std::max(0.0, total) / dt)));
+    if (c.alive)
+      c.due_in = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(std::max(0.0, c.delay + message_delay) / dt)));
   }
 }
 
 void MessageRouter::commit_route(std::vector<Mailbox>& mailboxes) {
-  const auto candidates = [&](const Evaluation& e) {
-    return std::span<const Candidate>(scratch_[e.worker].candidates).subspan(e.first, e.count);
-  };
   const auto failed = std::find_if(evaluations_.begin(), evaluations_.end(), [](const Evaluation& e) { return !e.error.empty(); });
   if (failed != evaluations_.end()) {
     // Other threads went on after it: only what came before it counts, as on one thread.
     for (WorkerScratch& w : scratch_) w.drops.clear();
-    for (auto e = evaluations_.begin(); e != failed; ++e) count_drops(*e, candidates(*e), scratch_[0].drops);
+    for (auto e = evaluations_.begin(); e != failed; ++e) count_drops(*e, candidates_of(*e), scratch_[0].drops);
   }
+  // Before committing: a drop's event names its reason's entry in the statistics.
   for (const WorkerScratch& w : scratch_) add_drops(w.drops);
-  for (auto e = evaluations_.begin(); e != failed; ++e) commit_one(*e, candidates(*e));
+  for (auto e = evaluations_.begin(); e != failed; ++e) commit_one(*e, candidates_of(*e));
   if (failed != evaluations_.end()) throw ChannelError(failed->error);
   for (AgentId i : sending_) mailboxes[i].outbox.clear();
 }

@@ -17,6 +17,7 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -208,6 +209,9 @@ private:
   // Counted while evaluating, on the threads; added into stats_ when committing.
   static void count_drops(Evaluation& e, std::span<const Candidate> candidates, std::vector<DropCount>& drops);
   void add_drops(std::span<const DropCount> drops);
+  std::span<const Candidate> candidates_of(const Evaluation& e) const {
+    return std::span<const Candidate>(scratch_[e.worker].candidates).subspan(e.first, e.count);
+  }
   void commit_one(const Evaluation& e, std::span<const Candidate> candidates);
   void drop_event(const MessageInfo& message, const Candidate& c, std::size_t stage);
   std::string failure_text(std::size_t chain, std::size_t stage, std::uint64_t step, const char* what) const;
