@@ -38,6 +38,20 @@ public:
   void reset();
   void destroy();
 
+  // For a pass over thousands of agents, in which every object an agent's step reads is a
+  // cache miss and each is found through the one before: the pass asks for the host's lines
+  // some agents ahead, then, once they are in, for the first lines of the law object, where a
+  // law keeps what it reads at every step (see docs/writing-a-control-law.md).
+  void prefetch() const {
+    __builtin_prefetch(&law_);
+    __builtin_prefetch(reinterpret_cast<const char*>(&step_ + 1) - 1, 1);
+  }
+  void prefetch_law() const {
+    const char* law = reinterpret_cast<const char*>(law_.get());
+    for (std::size_t line = 0; line < law_lines_prefetched; ++line) __builtin_prefetch(law + 64 * line);
+  }
+  static constexpr std::size_t law_lines_prefetched = 4;
+
   // AgentSetup
   const std::string& name() const override { return agent_->name; }
   const std::string& behavior() const override { return behavior_->name; }

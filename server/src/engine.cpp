@@ -63,8 +63,24 @@ void Engine::finish() {
   for (auto& w : world_plugins_) w->destroy();
 }
 
+// How many agents ahead of its step the control pass asks for an agent's host; the law's
+// lines and its inbox's messages, found through what the host's and the mailbox's lines hold,
+// half as far ahead. With 10,000 agents this took a third to half off the pass when its lines
+// were not in the cache (docs/performance.md).
+constexpr std::size_t prefetch_distance = 16;
+
+void Engine::prefetch_control(std::size_t i, std::size_t end) const {
+  if (i + prefetch_distance < end)
+    if (const ControlLawHost* law = control_laws_[i + prefetch_distance].get()) law->prefetch();
+  if (const std::size_t j = i + prefetch_distance / 2; j < end) {
+    if (const ControlLawHost* law = control_laws_[j].get()) law->prefetch_law();
+    for (const IncomingMessage& m : mailboxes_[j].inbox.messages) __builtin_prefetch(m.bytes.data());
+  }
+}
+
 void Engine::control(std::size_t begin, std::size_t end, double t, std::uint64_t k) {
   for (std::size_t i = begin; i < end; ++i) {
+    prefetch_control(i, end);
     if (!control_laws_[i] || database_.frozen(i)) continue;
     ports_[i].accept();
     control_laws_[i]->control(t, k, database_.state(i), database_.command(i));

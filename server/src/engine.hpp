@@ -76,6 +76,7 @@ public:
 
 private:
   void control(std::size_t begin, std::size_t end, double t, std::uint64_t k);
+  void prefetch_control(std::size_t i, std::size_t end) const;
   void update_world();  // before the control laws, at a control step
   void integrate(unsigned worker, std::size_t begin, std::size_t end, double t);
   template <class Pass>

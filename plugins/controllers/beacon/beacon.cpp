@@ -34,7 +34,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <memory>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -114,7 +114,7 @@ public:
     agent.metrics().watch("beacons_heard", heard_);
     agent.metrics().watch("beacon_gaps", gaps_);
     broadcast_ = ascari::Periodic(parameters_.period, parameters_.offset);
-    channel_ = std::make_unique<ascari::Transceiver<BeaconMessage>>(agent, parameters_.topic);
+    channel_.emplace(agent, parameters_.topic);
     next_counter_.reserve(8);  // now, next to the rest of this agent in memory
     message_.padding.assign(parameters_.payload, 0xa5);
     reset();
@@ -173,7 +173,7 @@ private:
     return next_counter_.insert(it, {sender, 0})->second;
   }
 
-  std::unique_ptr<ascari::Transceiver<BeaconMessage>> channel_;
+  std::optional<ascari::Transceiver<BeaconMessage>> channel_;  // in this object's first lines, not apart
   ascari::Periodic broadcast_;
   std::uint32_t v_ = absent, w_ = absent;
   std::uint32_t sent_out_ = absent, heard_out_ = absent, heard_from_out_ = absent, gaps_out_ = absent;
