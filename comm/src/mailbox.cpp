@@ -116,25 +116,27 @@ void MailboxPort::accept() {
   if (!holding_ && mailbox_->inbox.empty()) return;
   const Inbox inbox = mailbox_->inbox;
   mailbox_->inbox = {};
-  // Holding nothing, every topic's lists are empty: they are not looked at either (they lie
-  // apart from the port, a cache miss each with thousands of agents).
-  const bool held = holding_;
-  if (held) {
-    for (Topic& t : open_) t.taken.clear();
+  // Nothing in any topic's lists (an agent with one topic, which takes its mail at every
+  // step): they are not looked at either (they lie apart from the port, a cache miss each
+  // with thousands of agents).
+  if (holding_) {
+    if (topics_hold_)
+      for (Topic& t : open_) t.taken.clear();
     // Delivered at the last step and not taken: its producer keeps it until now.
     if (!fresh_taken_) sort_into_topics(fresh_);
   }
   fresh_ = {};
   fresh_taken_ = false;
   const bool all_for_the_only_topic =
-      open_.size() == 1 && (!held || open_[0].unread.empty()) &&
+      open_.size() == 1 && (!topics_hold_ || open_[0].unread.empty()) &&
       std::all_of(inbox.messages.begin(), inbox.messages.end(), [&](const IncomingMessage& m) { return m.topic == first_topic_; });
   if (all_for_the_only_topic) {
     fresh_ = inbox;
   } else {
     sort_into_topics(inbox);
   }
-  holding_ = !fresh_.empty() || std::any_of(open_.begin(), open_.end(), [](const Topic& t) { return !t.unread.empty(); });
+  if (topics_hold_) topics_hold_ = std::any_of(open_.begin(), open_.end(), [](const Topic& t) { return !t.unread.empty(); });
+  holding_ = !fresh_.empty() || topics_hold_;
 }
 
 void MailboxPort::sort_into_topics(const Inbox& inbox) {
@@ -142,6 +144,7 @@ void MailboxPort::sort_into_topics(const Inbox& inbox) {
     for (Topic& t : open_)
       if (t.id == inbox.messages[k].topic) {
         t.unread.add(inbox.messages[k], inbox.owners[k]);
+        topics_hold_ = true;
         break;
       }
   // Messages on topics this agent has no receiver for reached it, and are not kept.
@@ -169,12 +172,13 @@ std::span<const IncomingMessage> MailboxPort::take(std::uint32_t topic) {
     fresh_taken_ = true;
     return fresh_.messages;
   }
+  if (!topics_hold_) return {};
   Topic& t = open_[topic];
   t.taken.clear();
   if (t.unread.empty()) return {};
   check_types(topic, t.type.hash, t.unread.messages());
   t.taken.swap(t.unread);
-  holding_ = true;
+  holding_ = topics_hold_ = true;
   return t.taken.messages();
 }
 

@@ -170,7 +170,8 @@ private:
   void check_types(std::uint32_t topic, std::uint64_t type_hash, std::span<const IncomingMessage> messages) const;
 
   Mailbox* mailbox_;
-  bool holding_ = false;  // fresh_, or some topic's unread or taken, is not empty
+  bool holding_ = false;      // fresh_, or some topic's unread or taken, is not empty
+  bool topics_hold_ = false;  // some topic's unread or taken may not be empty
   bool fresh_taken_ = false;
   std::vector<Topic> open_;  // by the number open_topic() returned
   // The last inbox, when all of it is for the only open topic and nothing older is unread:
