@@ -94,16 +94,19 @@ std::uint32_t MailboxPort::open_topic(std::string_view topic, const TypeTag& typ
 }
 
 void MailboxPort::send(std::uint32_t topic, std::span<const std::string> to, std::span<const std::uint8_t> bytes) {
-  const Topic& t = open_.at(topic);
+  if (topic >= open_.size()) throw std::out_of_range("MailboxPort::send: topic " + std::to_string(topic) + " was not opened");
+  // The first topic's number and type from the port's own line, not from open_ (apart, a
+  // cache miss with thousands of agents).
+  const std::uint32_t topic_id = topic == 0 ? first_topic_ : open_[topic].id;
   OutgoingMessage& out = mailbox_->outbox.add();
-  out.topic = t.id;
-  out.type_hash = t.type.hash;
+  out.topic = topic_id;
+  out.type_hash = topic == 0 ? first_type_hash_ : open_[topic].type.hash;
   out.broadcast = to.empty();
   for (const std::string& name : to) {
     const std::uint32_t* id = agents_->find(name);
     if (!id) {
       mailbox_->outbox.pop_back();
-      throw std::invalid_argument("topic '" + std::string(topics_->name(t.id)) + "': no agent '" + name + "' to send to");
+      throw std::invalid_argument("topic '" + std::string(topics_->name(topic_id)) + "': no agent '" + name + "' to send to");
     }
     out.to.push_back(*id);
   }

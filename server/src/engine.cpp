@@ -74,7 +74,10 @@ void Engine::prefetch_control(std::size_t i, std::size_t end) const {
     if (const ControlLawHost* law = control_laws_[i + prefetch_distance].get()) law->prefetch();
   if (const std::size_t j = i + prefetch_distance / 2; j < end) {
     if (const ControlLawHost* law = control_laws_[j].get()) law->prefetch_law();
-    for (const IncomingMessage& m : mailboxes_[j].inbox.messages) __builtin_prefetch(m.bytes.data());
+    for (const IncomingMessage& m : mailboxes_[j].inbox.messages) {
+      __builtin_prefetch(m.bytes.data());
+      __builtin_prefetch(m.sender_name.data());
+    }
   }
 }
 

@@ -446,14 +446,27 @@ void MessageRouter::publish(Outbox& outbox, AgentId sender, std::uint64_t sent_s
   outbox.clear();
 }
 
+// deliver() visits receivers, their mailboxes and their statistics in an order the cache
+// cannot guess: each is asked for this many messages before it is needed, so that with
+// thousands of agents the misses overlap instead of following one another.
+constexpr std::size_t deliver_ahead = 8;
+
 void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step, double time) {
-  for (AgentId r : receivers_) mailboxes[r].inbox = {};
+  for (std::size_t k = 0; k < receivers_.size(); ++k) {
+    if (k + deliver_ahead < receivers_.size()) __builtin_prefetch(&mailboxes[receivers_[k + deliver_ahead]], 1);
+    mailboxes[receivers_[k]].inbox = {};
+  }
   receivers_.clear();
   schedule_.take_due(step, due_);
   // Counted per run of equal delays (most messages due at a step were sent together): one
   // look-up in the map per run instead of one per message.
   std::uint64_t delay = 0, same_delay = 0;
-  for (const Pending& p : due_) {
+  for (std::size_t k = 0; k < due_.size(); ++k) {
+    if (k + deliver_ahead < due_.size()) {
+      __builtin_prefetch(&stats_.agents[due_[k + deliver_ahead].receiver], 1);
+      __builtin_prefetch(due_[k + deliver_ahead].message.get());
+    }
+    const Pending& p = due_[k];
     const SharedMessage& m = *p.message;
     if (m.sender >= views_.size()) {
       ++stats_.world_delivered;
@@ -488,9 +501,15 @@ void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step,
   for (std::size_t a = 0; a < n; ++a) first_due_[a + 1] += first_due_[a];
   order_.resize(due_.size());
   for (std::uint32_t k = 0; k < due_.size(); ++k) order_[first_due_[due_[k].receiver]++] = k;
-  for (std::uint32_t k : order_) {
-    const IncomingMessage view = incoming(*due_[k].message, time, *agents_, due_[k].reception);
-    list.add(view, std::move(due_[k].message));
+  for (std::size_t j = 0; j < order_.size(); ++j) {
+    if (j + deliver_ahead < order_.size()) {
+      const Pending& ahead = due_[order_[j + deliver_ahead]];
+      __builtin_prefetch(&mailboxes[ahead.receiver], 1);
+      __builtin_prefetch(&agents_->name(ahead.message->sender));  // short names are in the string itself
+    }
+    Pending& p = due_[order_[j]];
+    const IncomingMessage view = incoming(*p.message, time, *agents_, p.reception);
+    list.add(view, std::move(p.message));
   }
   const std::span<const IncomingMessage> messages = list.messages();
   const std::span<const MessageOwner> owners = list.owners();
