@@ -5,9 +5,10 @@
 namespace ascari {
 
 ControlLawHost::ControlLawHost(const WorldConfig& world, const AgentConfig& agent, PluginLoader& plugins, MessagePort& port)
-    : world_(&world), agent_(&agent), behavior_(&world.behaviors[agent.behavior]), port_(&port), step_(*this) {
+    : world_(&world), agent_(&agent), behavior_(&world.behaviors[agent.behavior]), port_(&port), hot_{ControlStep(*this), nullptr} {
   try {
     law_ = plugins.create<ControlLaw>(agent.controller);
+    hot_.law = law_.get();
   } catch (const PluginError& e) {
     throw ConfigError(agent.controller_where, "CONTROLLER of agent '" + agent.name + "': " + e.what());
   }
@@ -29,8 +30,8 @@ void ControlLawHost::init() {
 }
 
 void ControlLawHost::control(double time, std::uint64_t step, std::span<const double> state, std::span<double> command) {
-  step_.bind(time, step, state, command);
-  guarded(step, "control", [&] { law_->control(step_); });
+  hot_.step.bind(time, step, state, command);
+  guarded(step, "control", [&] { hot_.law->control(hot_.step); });
   for (std::size_t k = 0; k < command.size(); ++k)
     if (!std::isfinite(command[k]))
       throw ControlLawError(agent_->name, step, "control law set command '" + behavior_->commands[k] + "' to a non-finite value (" +

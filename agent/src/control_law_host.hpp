@@ -39,15 +39,12 @@ public:
   void destroy();
 
   // For a pass over thousands of agents, in which every object an agent's step reads is a
-  // cache miss and each is found through the one before: the pass asks for the host's lines
+  // cache miss and each is found through the one before: the pass asks for the host's line
   // some agents ahead, then, once they are in, for the first lines of the law object, where a
   // law keeps what it reads at every step (see docs/writing-a-control-law.md).
-  void prefetch() const {
-    __builtin_prefetch(&law_);
-    __builtin_prefetch(reinterpret_cast<const char*>(&step_ + 1) - 1, 1);
-  }
+  void prefetch() const { __builtin_prefetch(&hot_, 1); }
   void prefetch_law() const {
-    const char* law = reinterpret_cast<const char*>(law_.get());
+    const char* law = reinterpret_cast<const char*>(hot_.law);
     for (std::size_t line = 0; line < law_lines_prefetched; ++line) __builtin_prefetch(law + 64 * line);
   }
   static constexpr std::size_t law_lines_prefetched = 4;
@@ -73,8 +70,15 @@ private:
   const AgentConfig* agent_;
   const BehaviorConfig* behavior_;
   MessagePort* port_;
+  // All that control() reads, in one cache line: the step it hands the law and the law's
+  // address (law_ keeps its deleter beside it, 40 bytes in all).
+  struct alignas(64) Hot {
+    ControlStep step;
+    ControlLaw* law;
+  };
+  static_assert(sizeof(Hot) == 64);
+  Hot hot_;
   PluginObject<ControlLaw> law_;
-  ControlStep step_;
   bool destroyed_ = false;
 };
 

@@ -61,7 +61,8 @@ struct BeaconParameters {
 };
 
 // Aligned to a cache line, its fields read at every step first: with 10,000 agents each line
-// of an agent's objects is a cache miss at each step, and these fit in two.
+// of an agent's objects is a cache miss at each step, and these fit in the four the engine
+// asks for ahead.
 class alignas(64) Beacon : public ascari::ControlLaw {
 public:
   static ascari::PluginDescription describe() {
@@ -114,14 +115,15 @@ public:
     agent.metrics().watch("beacons_heard", heard_);
     agent.metrics().watch("beacon_gaps", gaps_);
     broadcast_ = ascari::Periodic(parameters_.period, parameters_.offset);
-    channel_.emplace(agent, parameters_.topic);
+    receiver_.emplace(agent, parameters_.topic);
+    sender_.emplace(agent, parameters_.topic);
     next_counter_.reserve(8);  // now, next to the rest of this agent in memory
     message_.padding.assign(parameters_.payload, 0xa5);
     reset();
   }
 
   void control(ascari::ControlStep& step) override {
-    for (const ascari::Message<BeaconMessage>& m : channel_->receive()) {
+    for (const ascari::Message<BeaconMessage>& m : receiver_->receive()) {
       ++heard_;
       std::uint64_t& expected = expected_counter(m.sender_id);
       if (m.data.counter != expected) ++gaps_;
@@ -135,7 +137,7 @@ public:
       message_.y = y_ != absent ? step.states()[y_] : nan();
       message_.theta = theta_ != absent ? step.states()[theta_] : nan();
       message_.counter = sent_;
-      channel_->send(message_);
+      sender_->send(message_);
       ++sent_;
     }
     if (sent_out_ != absent) step.command(ascari::CommandId{sent_out_}, static_cast<double>(sent_));
@@ -173,16 +175,17 @@ private:
     return next_counter_.insert(it, {sender, 0})->second;
   }
 
-  std::optional<ascari::Transceiver<BeaconMessage>> channel_;  // in this object's first lines, not apart
+  // What control() reads at every step, up to parameters_.v and w (docs/writing-a-control-law.md):
+  // the receiving end of the topic apart from the sending end, which is read at one step in ten.
+  std::optional<ascari::Receiver<BeaconMessage>> receiver_;
   ascari::Periodic broadcast_;
   std::uint32_t v_ = absent, w_ = absent;
   std::uint32_t sent_out_ = absent, heard_out_ = absent, heard_from_out_ = absent, gaps_out_ = absent;
   std::uint64_t sent_ = 0, heard_ = 0, gaps_ = 0;
-  // Here, not with the rest read when messages come or go: a quarter of the agents hear
-  // something at each step, and its data is then found with no miss before it.
   std::vector<std::pair<std::uint32_t, std::uint64_t>> next_counter_;  // (sender id, counter expected next), by id
   BeaconParameters parameters_;
   // Read only when messages go.
+  std::optional<ascari::Sender<BeaconMessage>> sender_;
   std::uint32_t x_ = absent, y_ = absent, theta_ = absent;
   BeaconMessage message_;
 };
