@@ -34,7 +34,13 @@ GroundTruth::GroundTruth(const StateDatabase& database, std::optional<double> co
 void GroundTruth::assign_strips(const StateDatabase& database) {
   const std::span<const double> states = database.all_states();
   const double per_metre = 1 / strip_width_;
-  for (Entry& e : entries_) {
+  // The entries are in the order of the strips, the states in the agents': each agent's
+  // position is asked for some entries ahead, so that with thousands of agents the misses
+  // overlap.
+  constexpr std::size_t ahead = 8;
+  for (std::size_t k = 0; k < entries_.size(); ++k) {
+    if (k + ahead < entries_.size()) __builtin_prefetch(&states[xy_[entries_[k + ahead].agent].first]);
+    Entry& e = entries_[k];
     e.x = states[xy_[e.agent].first];
     e.y = states[xy_[e.agent].second];
     const double strip = std::floor(e.x * per_metre);
