@@ -184,10 +184,11 @@ private:
   std::uint64_t sent_ = 0, heard_ = 0, gaps_ = 0;
   std::vector<std::pair<std::uint32_t, std::uint64_t>> next_counter_;  // (sender id, counter expected next), by id
   BeaconParameters parameters_;
-  // Read only when messages go.
-  std::optional<ascari::Sender<BeaconMessage>> sender_;
-  std::uint32_t x_ = absent, y_ = absent, theta_ = absent;
+  // Read only when messages go, in two lines: the sender's topic name, which send() does not
+  // read, last.
   BeaconMessage message_;
+  std::uint32_t x_ = absent, y_ = absent, theta_ = absent;
+  std::optional<ascari::Sender<BeaconMessage>> sender_;
 };
 
 }  // namespace
