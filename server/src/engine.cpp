@@ -65,8 +65,8 @@ void Engine::finish() {
 
 // How many agents ahead of its step the control pass asks for an agent's host; the law's
 // lines and its inbox's messages, found through what the host's and the mailbox's lines hold,
-// half as far ahead. With 10,000 agents this took a third to half off the pass when its lines
-// were not in the cache (docs/performance.md).
+// half as far ahead. With 10,000 agents, whose lines are rarely in the cache, this took a
+// third to three quarters off a step (docs/performance.md).
 constexpr std::size_t prefetch_distance = 16;
 
 void Engine::prefetch_control(std::size_t i, std::size_t end) const {
