@@ -13,6 +13,12 @@ namespace ascari {
 
 namespace {
 
+// The parsers' sine and cosine (muparser's own, defined again so that translate() knows them).
+double sin_of(double x) { return std::sin(x); }
+double cos_of(double x) { return std::cos(x); }
+
+enum class Trig { none, sin, cos };
+
 // One bytecode instruction as evaluate_batch() runs it over a batch.
 struct Instruction {
   mu::ECmdCode code = mu::cmUNKNOWN;
@@ -20,12 +26,18 @@ struct Instruction {
   std::size_t variable = 0;         // cmVAR, cmVARMUL, cmVARPOWn: its column
   double factor = 0, offset = 0;    // cmVARMUL: variable * factor + offset; cmVAL: offset
   mu::generic_callable_type function{};
+  Trig trig = Trig::none;           // cmVAR: the variable's sine or cosine (`function`) instead
 };
 
 struct BatchProgram {
   std::vector<Instruction> instructions;
   std::size_t depth = 0;      // of the stack, in values per set
   std::size_t widest = 0;     // arguments of the widest function of any number of them
+  // Per variable: both its sine and its cosine are taken (a unicycle's v*cos(theta),
+  // v*sin(theta)), computed together by one sincos() per set, which gives the doubles sin()
+  // and cos() give (glibc computes them with the same code) in about two thirds of the time.
+  std::vector<bool> sine_and_cosine;
+  bool any_sine_and_cosine = false;
 };
 
 // muparser's bytecode as evaluate_batch() can run it, or nothing when it holds an instruction
@@ -72,6 +84,16 @@ std::optional<BatchProgram> translate(const mu::ParserByteCode& code, const doub
         pops = 2;
         break;
       case mu::cmFUNC:
+        if (token.Fun.argc == 1 && !program.instructions.empty() && program.instructions.back().code == mu::cmVAR &&
+            program.instructions.back().trig == Trig::none &&
+            (token.Fun.cb._pRawFun == reinterpret_cast<mu::erased_fun_type>(&sin_of) ||
+             token.Fun.cb._pRawFun == reinterpret_cast<mu::erased_fun_type>(&cos_of))) {
+          // sin(variable) or cos(variable): the load of the variable becomes it (pops one, pushes one).
+          Instruction& load = program.instructions.back();
+          load.trig = token.Fun.cb._pRawFun == reinterpret_cast<mu::erased_fun_type>(&sin_of) ? Trig::sin : Trig::cos;
+          load.function = token.Fun.cb;
+          continue;
+        }
         if (token.Fun.argc > 3) return std::nullopt;
         in.argc = token.Fun.argc;
         in.function = token.Fun.cb;
@@ -87,6 +109,14 @@ std::optional<BatchProgram> translate(const mu::ParserByteCode& code, const doub
     program.instructions.push_back(in);
   }
   if (top != results) return std::nullopt;
+  std::vector<bool> sine(variable_count), cosine(variable_count);
+  for (const Instruction& in : program.instructions) {
+    if (in.trig == Trig::sin) sine[in.variable] = true;
+    if (in.trig == Trig::cos) cosine[in.variable] = true;
+  }
+  program.sine_and_cosine.assign(variable_count, false);
+  for (std::size_t k = 0; k < variable_count; ++k) program.sine_and_cosine[k] = sine[k] && cosine[k];
+  program.any_sine_and_cosine = std::find(program.sine_and_cosine.begin(), program.sine_and_cosine.end(), true) != program.sine_and_cosine.end();
   return program;
 }
 
@@ -102,6 +132,9 @@ struct CompiledExpressions::Parser {
   std::optional<BatchProgram> batch;
   std::vector<double> stack;      // batch_size values per level
   std::vector<double> arguments;  // of one call of a function of any number of them
+  // Per variable with sine_and_cosine, batch_size of each, once per batch.
+  std::vector<double> sines, cosines;
+  std::vector<bool> trig_done;
 };
 
 namespace {
@@ -115,6 +148,8 @@ double wrap_angle(double a) { return std::remainder(a, 6.283185307179586); }
 double rand_between(void* stream, double a, double b) { return static_cast<RandomStream*>(stream)->uniform(a, b); }
 
 void add_functions(mu::Parser& p) {
+  p.DefineFun("sin", sin_of);
+  p.DefineFun("cos", cos_of);
   p.DefineFun("atan2", atan2_of);
   p.DefineFun("hypot", hypot_of);
   p.DefineFun("fmod", fmod_of);
@@ -156,6 +191,11 @@ CompiledExpressions::CompiledExpressions(const std::vector<std::string>& express
   if (parser_->batch) {
     parser_->stack.assign(parser_->batch->depth * batch_size, 0.0);
     parser_->arguments.assign(parser_->batch->widest, 0.0);
+    if (parser_->batch->any_sine_and_cosine) {
+      parser_->sines.assign(variables_.size() * batch_size, 0.0);
+      parser_->cosines.assign(variables_.size() * batch_size, 0.0);
+      parser_->trig_done.assign(variables_.size(), false);
+    }
   }
 }
 
@@ -181,13 +221,28 @@ void CompiledExpressions::evaluate_batch(std::size_t count, double* results) {
   // library's: CompiledExpressions.BatchGivesTheSameDoublesAsOneByOne would tell.
   std::size_t top = 0;
   auto level = [&](std::size_t k) { return p.stack.data() + k * batch_size; };
+  if (p.batch->any_sine_and_cosine) p.trig_done.assign(p.trig_done.size(), false);
   for (const Instruction& in : p.batch->instructions) {
     const double* v = columns_.data() + in.variable * batch_size;
     double* a = top >= 2 ? level(top - 2) : nullptr;  // the operands of a binary operation
     double* b = top >= 1 ? level(top - 1) : nullptr;
     switch (in.code) {
       case mu::cmVAL: std::fill_n(level(top++), count, in.offset); break;
-      case mu::cmVAR: std::copy_n(v, count, level(top++)); break;
+      case mu::cmVAR:
+        if (in.trig == Trig::none) {
+          std::copy_n(v, count, level(top++));
+        } else if (!p.batch->sine_and_cosine[in.variable]) {
+          double* s = level(top++);
+          for (std::size_t j = 0; j < count; ++j) s[j] = in.function.call_fun<1>(v[j]);
+        } else {
+          const std::size_t column = in.variable * batch_size;
+          if (!p.trig_done[in.variable]) {
+            for (std::size_t j = 0; j < count; ++j) ::sincos(v[j], &p.sines[column + j], &p.cosines[column + j]);
+            p.trig_done[in.variable] = true;
+          }
+          std::copy_n((in.trig == Trig::sin ? p.sines : p.cosines).data() + column, count, level(top++));
+        }
+        break;
       case mu::cmVARMUL: {
         double* s = level(top++);
         for (std::size_t j = 0; j < count; ++j) s[j] = v[j] * in.factor + in.offset;

@@ -103,6 +103,9 @@ void expect_batch_as_one_by_one(const std::vector<std::string>& expressions, std
 TEST(CompiledExpressions, BatchGivesTheSameDoublesAsOneByOne) {
   for (std::size_t count : {std::size_t{1}, std::size_t{37}, CompiledExpressions::batch_size}) {
     expect_batch_as_one_by_one({"y*cos(x)", "y*sin(x)", "t"}, count);
+    // A variable's sine and cosine both taken (computed together), one of them alone, and of
+    // what is not a variable.
+    expect_batch_as_one_by_one({"sin(x)*cos(x) + cos(x)", "cos(y) - sin(2*t)", "sin(cos(x))"}, count);
     expect_batch_as_one_by_one({"2*x + 1", "x - 3*y", "x^2", "x^3", "x^4", "abs(x)^y", "x/y", "-x + gain*t", "3"}, count);
     expect_batch_as_one_by_one({"(x<y) + 2*(x>=y) + 4*(x==y) + 8*(x!=y) + 16*(x<=y) + 32*(x>y)", "(x > 0 && y < 0) || t == 0"}, count);
     expect_batch_as_one_by_one({"atan2(y, x)", "hypot(x, y)", "fmod(x, 3)", "wrap(10*x)", "floor(x) + ceil(y)"}, count);
