@@ -40,7 +40,7 @@ public:
 
   // For a pass over thousands of agents, in which every object an agent's step reads is a
   // cache miss and each is found through the one before: the pass asks for the host's line
-  // some agents ahead, then, once they are in, for the first lines of the law object, where a
+  // some agents ahead, then, once it is in, for the first lines of the law object, where a
   // law keeps what it reads at every step (see docs/writing-a-control-law.md).
   void prefetch() const { __builtin_prefetch(&hot_, 1); }
   void prefetch_law() const {
