@@ -94,13 +94,14 @@ std::uint32_t MailboxPort::open_topic(std::string_view topic, const TypeTag& typ
 }
 
 void MailboxPort::send(std::uint32_t topic, std::span<const std::string> to, std::span<const std::uint8_t> bytes) {
-  if (topic >= open_.size()) throw std::out_of_range("MailboxPort::send: topic " + std::to_string(topic) + " was not opened");
+  check_opened(topic, "send");
   // The first topic's number and type from the port's own line, not from open_ (apart, a
   // cache miss with thousands of agents).
-  const std::uint32_t topic_id = topic == 0 ? first_topic_ : open_[topic].id;
+  const bool first = topic == 0;
+  const std::uint32_t topic_id = first ? first_topic_ : open_[topic].id;
   OutgoingMessage& out = mailbox_->outbox.add();
   out.topic = topic_id;
-  out.type_hash = topic == 0 ? first_type_hash_ : open_[topic].type.hash;
+  out.type_hash = first ? first_type_hash_ : open_[topic].type.hash;
   out.broadcast = to.empty();
   for (const std::string& name : to) {
     const std::uint32_t* id = agents_->find(name);
@@ -153,6 +154,11 @@ void MailboxPort::sort_into_topics(const Inbox& inbox) {
   // Messages on topics this agent has no receiver for reached it, and are not kept.
 }
 
+void MailboxPort::check_opened(std::uint32_t topic, const char* verb) const {
+  if (topic >= open_.size())
+    throw std::out_of_range(std::string("MailboxPort::") + verb + ": topic " + std::to_string(topic) + " was not opened");
+}
+
 void MailboxPort::check_types(std::uint32_t topic, std::uint64_t type_hash, std::span<const IncomingMessage> messages) const {
   for (const IncomingMessage& m : messages)
     if (m.type_hash != type_hash) {
@@ -164,7 +170,7 @@ void MailboxPort::check_types(std::uint32_t topic, std::uint64_t type_hash, std:
 }
 
 std::span<const IncomingMessage> MailboxPort::take(std::uint32_t topic) {
-  if (topic >= open_.size()) throw std::out_of_range("MailboxPort::take: topic " + std::to_string(topic) + " was not opened");
+  check_opened(topic, "take");
   // Nothing unread nor taken on any topic (most agents, most steps): the topics are not even looked at.
   if (!holding_) return {};
   // Checked before anything is taken: a refused message leaves the topic as it was.

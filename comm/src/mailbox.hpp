@@ -167,6 +167,7 @@ private:
     MessageList taken;  // returned by the last take(), alive until the next take() or accept()
   };
   void sort_into_topics(const Inbox& inbox);
+  void check_opened(std::uint32_t topic, const char* verb) const;
   void check_types(std::uint32_t topic, std::uint64_t type_hash, std::span<const IncomingMessage> messages) const;
 
   Mailbox* mailbox_;

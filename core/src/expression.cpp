@@ -19,6 +19,13 @@ double cos_of(double x) { return std::cos(x); }
 
 enum class Trig { none, sin, cos };
 
+Trig trig_of(const mu::SToken& token) {
+  if (token.Cmd != mu::cmFUNC || token.Fun.argc != 1) return Trig::none;
+  if (token.Fun.cb._pRawFun == reinterpret_cast<mu::erased_fun_type>(&sin_of)) return Trig::sin;
+  if (token.Fun.cb._pRawFun == reinterpret_cast<mu::erased_fun_type>(&cos_of)) return Trig::cos;
+  return Trig::none;
+}
+
 // One bytecode instruction as evaluate_batch() runs it over a batch.
 struct Instruction {
   mu::ECmdCode code = mu::cmUNKNOWN;
@@ -84,13 +91,12 @@ std::optional<BatchProgram> translate(const mu::ParserByteCode& code, const doub
         pops = 2;
         break;
       case mu::cmFUNC:
-        if (token.Fun.argc == 1 && !program.instructions.empty() && program.instructions.back().code == mu::cmVAR &&
-            program.instructions.back().trig == Trig::none &&
-            (token.Fun.cb._pRawFun == reinterpret_cast<mu::erased_fun_type>(&sin_of) ||
-             token.Fun.cb._pRawFun == reinterpret_cast<mu::erased_fun_type>(&cos_of))) {
+        if (const Trig trig = trig_of(token); trig != Trig::none && !program.instructions.empty() &&
+                                               program.instructions.back().code == mu::cmVAR &&
+                                               program.instructions.back().trig == Trig::none) {
           // sin(variable) or cos(variable): the load of the variable becomes it (pops one, pushes one).
           Instruction& load = program.instructions.back();
-          load.trig = token.Fun.cb._pRawFun == reinterpret_cast<mu::erased_fun_type>(&sin_of) ? Trig::sin : Trig::cos;
+          load.trig = trig;
           load.function = token.Fun.cb;
           continue;
         }

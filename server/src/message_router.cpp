@@ -504,8 +504,8 @@ void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step,
   for (std::size_t j = 0; j < order_.size(); ++j) {
     if (j + deliver_ahead < order_.size()) {
       const Pending& ahead = due_[order_[j + deliver_ahead]];
-      __builtin_prefetch(&mailboxes[ahead.receiver], 1);
       __builtin_prefetch(&agents_->name(ahead.message->sender));  // short names are in the string itself
+      __builtin_prefetch(&mailboxes[ahead.receiver], 1);  // for the loop below, which writes the mailboxes in this order
     }
     Pending& p = due_[order_[j]];
     const IncomingMessage view = incoming(*p.message, time, *agents_, p.reception);
