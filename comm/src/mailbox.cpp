@@ -154,9 +154,8 @@ void MailboxPort::sort_into_topics(const Inbox& inbox) {
   // Messages on topics this agent has no receiver for reached it, and are not kept.
 }
 
-void MailboxPort::check_opened(std::uint32_t topic, const char* verb) const {
-  if (topic >= open_.size())
-    throw std::out_of_range(std::string("MailboxPort::") + verb + ": topic " + std::to_string(topic) + " was not opened");
+void MailboxPort::not_opened(std::uint32_t topic, const char* verb) {
+  throw std::out_of_range(std::string("MailboxPort::") + verb + ": topic " + std::to_string(topic) + " was not opened");
 }
 
 void MailboxPort::check_types(std::uint32_t topic, std::uint64_t type_hash, std::span<const IncomingMessage> messages) const {

@@ -167,7 +167,12 @@ private:
     MessageList taken;  // returned by the last take(), alive until the next take() or accept()
   };
   void sort_into_topics(const Inbox& inbox);
-  void check_opened(std::uint32_t topic, const char* verb) const;
+  // At every send() and take(): inline, the throw apart.
+  void check_opened(std::uint32_t topic, const char* verb) const {
+    if (topic >= open_.size()) [[unlikely]]
+      not_opened(topic, verb);
+  }
+  [[noreturn]] static void not_opened(std::uint32_t topic, const char* verb);
   void check_types(std::uint32_t topic, std::uint64_t type_hash, std::span<const IncomingMessage> messages) const;
 
   Mailbox* mailbox_;

@@ -166,6 +166,35 @@ TEST_F(Transceivers, UnreadMessagesWaitForTheNextReceive) {
   EXPECT_EQ(got[1].data, 2);
 }
 
+// Steps with mail and steps without, in turn: the messages of a step without mail are set
+// aside, not destroyed, and the next mail reuses them. Plans hold strings and containers of
+// other sizes at each step, so that a message left from before would show.
+TEST_F(Transceivers, StepsWithoutMailBetweenStepsWithMail) {
+  Sender<Plan> out(a, "plan");
+  Receiver<Plan> in(b, "plan");
+  auto plan = [](int n) {
+    Plan p{std::string(static_cast<std::size_t>(n) * 20, static_cast<char>('a' + n)), {}, {}, std::nullopt, {}, {n, "n"}};
+    p.waypoints.assign(static_cast<std::size_t>(n), Pose{1.0 * n, 2, 3});
+    return p;
+  };
+  const std::vector<std::vector<int>> steps{{3, 1, 2}, {}, {1}, {}, {}, {4, 2, 5, 1, 3}, {2, 2}, {}, {6}};
+  const std::vector<Message<Plan>>* first = nullptr;
+  double now = 0;
+  for (const std::vector<int>& sent : steps) {
+    for (int n : sent) out.send(plan(n));
+    exchange({&a, &b}, now += 0.1);
+    const std::vector<Message<Plan>>& got = in.receive();
+    if (!first) first = &got;
+    EXPECT_EQ(&got, first) << "receive() returns the receiver's own vector at every step";
+    ASSERT_EQ(got.size(), sent.size()) << "at t = " << now;
+    for (std::size_t k = 0; k < sent.size(); ++k) {
+      EXPECT_EQ(got[k].data, plan(sent[k])) << "message " << k << " at t = " << now;
+      EXPECT_EQ(got[k].sender, "a");
+      EXPECT_DOUBLE_EQ(got[k].delivered_at, now);
+    }
+  }
+}
+
 TEST_F(Transceivers, AMessageOfAnotherTypeIsRefusedNamingBothTypes) {
   Sender<Pose> out(a, "shared");
   Receiver<std::vector<double>> in(b, "shared");
@@ -186,6 +215,25 @@ TEST_F(Transceivers, OneAgentCannotUseATopicWithTwoTypes) {
   Sender<Pose> first(a, "t");
   EXPECT_THROW(Receiver<int>(a, "t"), std::invalid_argument);
   EXPECT_NO_THROW(Receiver<Pose>(a, "t"));
+}
+
+// Only a host's bug could ask for a topic it never opened; it is told which, never UB.
+TEST_F(Transceivers, ATopicNeverOpenedIsAnErrorNamingIt) {
+  Sender<int> out(a, "n");
+  const std::vector<std::uint8_t> bytes{1};
+  try {
+    a.port_.send(1, {}, bytes);
+    FAIL();
+  } catch (const std::out_of_range& e) {
+    EXPECT_STREQ(e.what(), "MailboxPort::send: topic 1 was not opened");
+  }
+  try {
+    a.port_.take(7);
+    FAIL();
+  } catch (const std::out_of_range& e) {
+    EXPECT_STREQ(e.what(), "MailboxPort::take: topic 7 was not opened");
+  }
+  EXPECT_TRUE(a.mailbox_.outbox.empty());
 }
 
 TEST_F(Transceivers, SendingToAnUnknownAgentIsAnError) {

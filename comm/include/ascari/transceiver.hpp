@@ -130,8 +130,14 @@ public:
   // own, reused (with the buffers of its messages) at the next call.
   const std::vector<Message<T>>& receive() {
     const std::span<const IncomingMessage> incoming = port_->take(id_);
+    if (incoming.empty()) {
+      // The last messages are set aside as they are, not destroyed: with thousands of agents
+      // each is a cache miss, and most steps bring an agent no mail.
+      if (!received_.empty()) received_.swap(set_aside_);
+      return received_;
+    }
+    if (received_.empty() && !set_aside_.empty()) received_.swap(set_aside_);
     received_.resize(incoming.size());
-    if (incoming.empty()) return received_;
     for (std::size_t i = 0; i < incoming.size(); ++i) {
       const IncomingMessage& in = incoming[i];
       Message<T>& m = received_[i];
@@ -159,6 +165,7 @@ private:
   MessagePort* port_;
   std::uint32_t id_ = 0;
   std::vector<Message<T>> received_;
+  std::vector<Message<T>> set_aside_;  // received_'s last messages while it is empty; one of the two always is
   std::string topic_;
 };
 
