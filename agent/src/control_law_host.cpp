@@ -5,10 +5,9 @@
 namespace ascari {
 
 ControlLawHost::ControlLawHost(const WorldConfig& world, const AgentConfig& agent, PluginLoader& plugins, MessagePort& port)
-    : world_(&world), agent_(&agent), behavior_(&world.behaviors[agent.behavior]), port_(&port), hot_{ControlStep(*this), nullptr} {
+    : world_(&world), agent_(&agent), behavior_(&world.behaviors[agent.behavior]), port_(&port) {
   try {
     law_ = plugins.create<ControlLaw>(agent.controller);
-    hot_.law = law_.get();
   } catch (const PluginError& e) {
     throw ConfigError(agent.controller_where, "CONTROLLER of agent '" + agent.name + "': " + e.what());
   }
@@ -29,9 +28,11 @@ void ControlLawHost::init() {
   guarded(0, "init", [&] { law_->init(*this); });
 }
 
-void ControlLawHost::control(double time, std::uint64_t step, std::span<const double> state, std::span<double> command) {
-  hot_.step.bind(time, step, state, command);
-  guarded(step, "control", [&] { hot_.law->control(hot_.step); });
+void ControlLawHost::control(ControlLaw& law, double time, std::uint64_t step, std::span<const double> state,
+                             std::span<double> command) {
+  ControlStep now(*this);
+  now.bind(time, step, state, command);
+  guarded(step, "control", [&] { law.control(now); });
   for (std::size_t k = 0; k < command.size(); ++k)
     if (!std::isfinite(command[k]))
       throw ControlLawError(agent_->name, step, "control law set command '" + behavior_->commands[k] + "' to a non-finite value (" +

@@ -34,20 +34,24 @@ public:
   ControlLawHost(const WorldConfig& world, const AgentConfig& agent, PluginLoader& plugins, MessagePort& port);
 
   void init();
-  void control(double time, std::uint64_t step, std::span<const double> state, std::span<double> command);
+  void control(double time, std::uint64_t step, std::span<const double> state, std::span<double> command) {
+    control(*law_, time, step, state, command);
+  }
+  // The same with the law at hand: for a pass over thousands of agents, which keeps their laws'
+  // addresses side by side. The host's own object is then read only when something goes wrong
+  // (with 10,000 agents each object a step reads is a cache miss).
+  void control(ControlLaw& law, double time, std::uint64_t step, std::span<const double> state, std::span<double> command);
   void reset();
   void destroy();
 
-  // For a pass over thousands of agents, in which every object an agent's step reads is a
-  // cache miss and each is found through the one before: the pass asks for the host's line
-  // some agents ahead, then, once it is in, for the first lines of the law object, where a
-  // law keeps what it reads at every step (see docs/writing-a-control-law.md).
-  void prefetch() const { __builtin_prefetch(&hot_, 1); }
-  void prefetch_law() const {
-    const char* law = reinterpret_cast<const char*>(hot_.law);
-    for (std::size_t line = 0; line < law_lines_prefetched; ++line) __builtin_prefetch(law + 64 * line);
+  ControlLaw& law() const { return *law_; }
+  // For such a pass: asks for the first lines of the law object, where a law keeps what it
+  // reads at every step (see docs/writing-a-control-law.md), some agents ahead.
+  static void prefetch(const ControlLaw& law) {
+    const char* first = reinterpret_cast<const char*>(&law);
+    for (std::size_t line = 0; line < law_lines_prefetched; ++line) __builtin_prefetch(first + 64 * line);
   }
-  static constexpr std::size_t law_lines_prefetched = 4;
+  static constexpr std::size_t law_lines_prefetched = 3;
 
   // AgentSetup
   const std::string& name() const override { return agent_->name; }
@@ -70,14 +74,6 @@ private:
   const AgentConfig* agent_;
   const BehaviorConfig* behavior_;
   MessagePort* port_;
-  // All that control() reads, in one cache line: the step it hands the law and the law's
-  // address (law_ keeps its deleter beside it, 40 bytes in all).
-  struct alignas(64) Hot {
-    ControlStep step;
-    ControlLaw* law;
-  };
-  static_assert(sizeof(Hot) == 64);
-  Hot hot_;
   PluginObject<ControlLaw> law_;
   bool destroyed_ = false;
 };

@@ -39,6 +39,7 @@ Engine::Engine(const WorldConfig& world, PluginLoader& plugins, unsigned threads
     // host in memory, and the step visits agents in this order. With 10,000 agents
     // that halves the cache misses of a control pass.
     if (control_laws_.back()) control_laws_.back()->init();
+    laws_.push_back(control_laws_.back() ? &control_laws_.back()->law() : nullptr);
   }
   for (unsigned w = 0; w < pool_.size(); ++w) workspaces_.emplace_back(models_);
   for (std::size_t k = 0; k < world.world_plugins.size(); ++k) {
@@ -63,30 +64,28 @@ void Engine::finish() {
   for (auto& w : world_plugins_) w->destroy();
 }
 
-// How many agents ahead of its step the control pass asks for an agent's host; the law's
-// lines and its inbox's messages, found through what the host's and the mailbox's lines hold,
-// half as far ahead. With 10,000 agents, whose lines are rarely in the cache, this took a
-// third to three quarters off a step (docs/performance.md).
-constexpr std::size_t prefetch_distance = 16;
+// How many agents ahead of its step the control pass asks for an agent's law object and for
+// its inbox's messages, found through what the mailbox holds. With 10,000 agents, whose lines
+// are rarely in the cache, this took a third to three quarters off a step (docs/performance.md).
+constexpr std::size_t prefetch_distance = 8;
 
 void Engine::prefetch_control(std::size_t i, std::size_t end) const {
-  if (i + prefetch_distance < end)
-    if (const ControlLawHost* law = control_laws_[i + prefetch_distance].get()) law->prefetch();
-  if (const std::size_t j = i + prefetch_distance / 2; j < end) {
-    if (const ControlLawHost* law = control_laws_[j].get()) law->prefetch_law();
-    for (const IncomingMessage& m : mailboxes_[j].inbox.messages) {
-      __builtin_prefetch(m.bytes.data());
-      __builtin_prefetch(m.sender_name.data());
-    }
+  const std::size_t j = i + prefetch_distance;
+  if (j >= end) return;
+  if (const ControlLaw* law = laws_[j]) ControlLawHost::prefetch(*law);
+  for (const IncomingMessage& m : mailboxes_[j].inbox.messages) {
+    __builtin_prefetch(m.bytes.data());
+    __builtin_prefetch(m.sender_name.data());
   }
 }
 
 void Engine::control(std::size_t begin, std::size_t end, double t, std::uint64_t k) {
   for (std::size_t i = begin; i < end; ++i) {
     prefetch_control(i, end);
-    if (!control_laws_[i] || database_.frozen(i)) continue;
+    if (!laws_[i] || database_.frozen(i)) continue;
     ports_[i].accept();
-    control_laws_[i]->control(t, k, database_.state(i), database_.command(i));
+    // The host's object is not read: its law's address is at hand.
+    control_laws_[i]->control(*laws_[i], t, k, database_.state(i), database_.command(i));
   }
 }
 

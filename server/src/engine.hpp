@@ -100,6 +100,7 @@ private:
   };
   std::vector<IntegrationRun> integration_runs_;
   std::vector<std::unique_ptr<ControlLawHost>> control_laws_;  // null for agents without CONTROLLER
+  std::vector<ControlLaw*> laws_;  // theirs, side by side for the control pass; null as above
   std::vector<std::unique_ptr<WorldPluginHost>> world_plugins_;
   std::vector<Workspace> workspaces_;                          // one per thread
   WorkerPool pool_;

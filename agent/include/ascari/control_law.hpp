@@ -66,7 +66,8 @@ public:
   }
 };
 
-// What a control law sees at each control step: time, sensors, actuators.
+// What a control law sees at each control step: time, sensors, actuators. Valid during the
+// call to control() it is handed to: keep the values, not the step.
 class ControlStep {
 public:
   ControlStep(const AgentSetup& agent) : agent_(&agent) {}

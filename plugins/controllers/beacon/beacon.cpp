@@ -53,15 +53,15 @@ struct BeaconMessage {
 };
 
 struct BeaconParameters {
-  double v = 0, w = 0;  // first: the only ones read at every step
   double period = 0.1;
   double offset = 0.0;
   std::string topic = "beacon";
   std::size_t payload = 0;
+  double v = 0, w = 0;
 };
 
 // Aligned to a cache line, its fields read at every step first: with 10,000 agents each line
-// of an agent's objects is a cache miss at each step, and these fit in the four the engine
+// of an agent's objects is a cache miss at each step, and these fit in the three the engine
 // asks for ahead.
 class alignas(64) Beacon : public ascari::ControlLaw {
 public:
@@ -81,16 +81,17 @@ public:
 
   void init(ascari::AgentSetup& agent) override {
     const ascari::Parameters& p = agent.parameters();
-    parameters_.period = p.get("period", parameters_.period);
-    if (!(parameters_.period > 0) || !std::isfinite(parameters_.period))
-      p.find("period")->fail("period must be a number of seconds > 0, got " + ascari::Value::format_number(parameters_.period));
-    parameters_.offset = p.get("offset", parameters_.offset);
-    if (!(parameters_.offset >= 0) || !std::isfinite(parameters_.offset))
-      p.find("offset")->fail("offset must be a number of seconds >= 0, got " + ascari::Value::format_number(parameters_.offset));
-    parameters_.topic = p.get("topic", parameters_.topic);
-    parameters_.payload = p.get("payload", parameters_.payload);
-    parameters_.v = p.get("v", parameters_.v);
-    parameters_.w = p.get("w", parameters_.w);
+    BeaconParameters parameters;
+    parameters.period = p.get("period", parameters.period);
+    if (!(parameters.period > 0) || !std::isfinite(parameters.period))
+      p.find("period")->fail("period must be a number of seconds > 0, got " + ascari::Value::format_number(parameters.period));
+    parameters.offset = p.get("offset", parameters.offset);
+    if (!(parameters.offset >= 0) || !std::isfinite(parameters.offset))
+      p.find("offset")->fail("offset must be a number of seconds >= 0, got " + ascari::Value::format_number(parameters.offset));
+    parameters.topic = p.get("topic", parameters.topic);
+    parameters.payload = p.get("payload", parameters.payload);
+    parameters.v = p.get("v", parameters.v);
+    parameters.w = p.get("w", parameters.w);
 
     x_ = find(agent.state_names(), "x");
     y_ = find(agent.state_names(), "y");
@@ -98,7 +99,7 @@ public:
     const std::vector<std::string>& commands = agent.command_names();
     v_ = find(commands, "v");
     w_ = find(commands, "w");
-    for (const auto& [key, value, id] : {std::tuple{"v", parameters_.v, v_}, std::tuple{"w", parameters_.w, w_}})
+    for (const auto& [key, value, id] : {std::tuple{"v", parameters.v, v_}, std::tuple{"w", parameters.w, w_}})
       if (value != 0 && id == absent) {
         std::string known;
         for (const std::string& c : commands) known += (known.empty() ? "" : ", ") + c;
@@ -114,11 +115,13 @@ public:
     agent.metrics().watch("beacons_sent", sent_);
     agent.metrics().watch("beacons_heard", heard_);
     agent.metrics().watch("beacon_gaps", gaps_);
-    broadcast_ = ascari::Periodic(parameters_.period, parameters_.offset);
-    receiver_.emplace(agent, parameters_.topic);
-    sender_.emplace(agent, parameters_.topic);
+    v_value_ = parameters.v;
+    w_value_ = parameters.w;
+    broadcast_ = ascari::Periodic(parameters.period, parameters.offset);
+    receiver_.emplace(agent, parameters.topic);
+    sender_.emplace(agent, parameters.topic);
     next_counter_.reserve(8);  // now, next to the rest of this agent in memory
-    message_.padding.assign(parameters_.payload, 0xa5);
+    message_.padding.assign(parameters.payload, 0xa5);
     reset();
   }
 
@@ -129,8 +132,8 @@ public:
       if (m.data.counter != expected) ++gaps_;
       expected = m.data.counter + 1;
     }
-    if (v_ != absent) step.command(ascari::CommandId{v_}, parameters_.v);
-    if (w_ != absent) step.command(ascari::CommandId{w_}, parameters_.w);
+    if (v_ != absent) step.command(ascari::CommandId{v_}, v_value_);
+    if (w_ != absent) step.command(ascari::CommandId{w_}, w_value_);
 
     if (broadcast_.due(step.time())) {
       message_.x = x_ != absent ? step.states()[x_] : nan();
@@ -175,15 +178,16 @@ private:
     return next_counter_.insert(it, {sender, 0})->second;
   }
 
-  // What control() reads at every step, up to parameters_.v and w (docs/writing-a-control-law.md):
-  // the receiving end of the topic apart from the sending end, which is read at one step in ten.
-  std::optional<ascari::Receiver<BeaconMessage>> receiver_;
+  // What control() reads at every step, in its first 184 bytes (docs/writing-a-control-law.md),
+  // up to the receiving end of the topic, apart from the sending end (read at one step in ten),
+  // whose topic name, which receive() reads only to report an error, comes after them.
   ascari::Periodic broadcast_;
   std::uint32_t v_ = absent, w_ = absent;
   std::uint32_t sent_out_ = absent, heard_out_ = absent, heard_from_out_ = absent, gaps_out_ = absent;
   std::uint64_t sent_ = 0, heard_ = 0, gaps_ = 0;
   std::vector<std::pair<std::uint32_t, std::uint64_t>> next_counter_;  // (sender id, counter expected next), by id
-  BeaconParameters parameters_;
+  double v_value_ = 0, w_value_ = 0;  // the constant commands
+  std::optional<ascari::Receiver<BeaconMessage>> receiver_;
   // Read only when messages go, in two lines: the sender's topic name, which send() does not
   // read, last.
   BeaconMessage message_;
