@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <optional>
 
 namespace ascari {
@@ -329,11 +330,34 @@ void check_expression(const std::string& expression, const std::vector<std::stri
 }
 
 double evaluate_expression(const std::string& expression, const NamedValues& values, RandomStream* random) {
-  mu::Parser p;
+  return ExpressionEvaluator().evaluate(expression, values, random);
+}
+
+// One parser with rand and one without, each given back at every evaluation the constants of
+// a parser built afresh (muparser's own and pi), then the evaluation's.
+struct ExpressionEvaluator::Parsers {
+  mu::Parser plain, with_rand;
+  std::map<std::string, double> fresh_constants;
+  RandomStream* random = nullptr;  // with_rand's, for this evaluation
+  Parsers() {
+    add_functions(plain);
+    add_functions(with_rand);
+    with_rand.DefineFunUserData("rand", rand_from, &random, false);
+    fresh_constants = plain.GetConst();
+  }
+  static double rand_from(void* slot, double a, double b) { return rand_between(*static_cast<RandomStream**>(slot), a, b); }
+};
+
+ExpressionEvaluator::ExpressionEvaluator() : parsers_(std::make_unique<Parsers>()) {}
+ExpressionEvaluator::~ExpressionEvaluator() = default;
+
+double ExpressionEvaluator::evaluate(const std::string& expression, const NamedValues& values, RandomStream* random) {
+  mu::Parser& p = random ? parsers_->with_rand : parsers_->plain;
+  parsers_->random = random;
   try {
-    add_functions(p);
+    p.ClearConst();
+    for (const auto& [name, value] : parsers_->fresh_constants) p.DefineConst(name, value);
     for (const auto& [name, value] : values) p.DefineConst(name, value);
-    if (random) p.DefineFunUserData("rand", rand_between, random, false);
     p.SetExpr(expression);
     int n = 0;
     const double* result = p.Eval(n);

@@ -69,4 +69,21 @@ void check_expression(const std::string& expression, const std::vector<std::stri
 // Evaluates once, with rand(a, b) drawing from `random` (may be null: then rand is unknown).
 double evaluate_expression(const std::string& expression, const NamedValues& values, RandomStream* random);
 
+// The same, expression after expression, with parsers built once: building one (its functions,
+// operators and character sets) costs several times an evaluation, and a world of 10,000
+// agents evaluates some 40,000 INITIAL values and parameters. Not thread-safe.
+class ExpressionEvaluator {
+public:
+  ExpressionEvaluator();
+  ~ExpressionEvaluator();
+  ExpressionEvaluator(const ExpressionEvaluator&) = delete;
+  ExpressionEvaluator& operator=(const ExpressionEvaluator&) = delete;
+
+  double evaluate(const std::string& expression, const NamedValues& values, RandomStream* random);
+
+private:
+  struct Parsers;
+  std::unique_ptr<Parsers> parsers_;
+};
+
 }  // namespace ascari

@@ -69,6 +69,7 @@ std::vector<fs::path> default_plugin_path(const fs::path& config_directory) {
 }
 
 std::shared_ptr<PluginLibrary> PluginLoader::open(const std::string& name, PluginKind expected) {
+  if (const auto known = found_.find({name, expected}); known != found_.end()) return known->second;
   const bool is_path = name.find('/') != std::string::npos || name.ends_with(".so");
   std::vector<fs::path> tried;
   if (is_path) {
@@ -88,6 +89,7 @@ std::shared_ptr<PluginLibrary> PluginLoader::open(const std::string& name, Plugi
     if (library->kind() != expected)
       throw PluginError("plugin '" + name + "' (" + key + ") is a " + kind_name(library->kind()) + " plugin, not a " +
                         kind_name(expected) + " plugin");
+    found_[{name, expected}] = library;
     return library;
   }
   std::string message = "no " + std::string(kind_name(expected)) + " plugin '" + name + "'; tried:";

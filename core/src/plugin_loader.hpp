@@ -71,6 +71,8 @@ public:
 private:
   std::vector<std::filesystem::path> search_path_;
   std::map<std::string, std::shared_ptr<PluginLibrary>> opened_;  // by resolved path
+  // By the name asked for: 10,000 agents with one CONTROLLER look for its file once.
+  std::map<std::pair<std::string, PluginKind>, std::shared_ptr<PluginLibrary>> found_;
 };
 
 }  // namespace ascari

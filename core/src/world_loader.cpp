@@ -264,7 +264,7 @@ private:
     NamedValues names = world_.constants;
     names.insert(names.end(), extra.begin(), extra.end());
     try {
-      return evaluate_expression(text, names, random);
+      return evaluator_.evaluate(text, names, random);
     } catch (const ExpressionError& e) {
       throw ConfigError(locate(n, error_position(e, text)), what + ": expected a number or an expression, got '" + text + "': " +
                                                      explain(e, text, known_names(names, random), defined_text(names), notes));
@@ -346,7 +346,7 @@ private:
           s.number = *x;
         } else if (!s.text.empty()) {
           try {
-            s.number = evaluate_expression(s.text, names, random);
+            s.number = evaluator_.evaluate(s.text, names, random);
             s.has_number = true;
           } catch (const ExpressionError& e) {
             s.number_error = explain(e, s.text, known_names(names, random), defined_text(names));
@@ -500,7 +500,7 @@ private:
   void warn_not_a_number(const Field& f) {
     const std::string& text = f.value.Scalar();
     try {
-      evaluate_expression(text, world_.constants, nullptr);
+      evaluator_.evaluate(text, world_.constants, nullptr);
     } catch (const ExpressionError& e) {
       world_.warnings.push_back(locate(f.value, e.position()).str() + ": warning: world variable '" + f.key + "' ('" + text +
                                 "') is not a number and is kept as text: " +
@@ -894,7 +894,7 @@ private:
     NamedValues names = world_.constants;
     names.insert(names.end(), index.begin(), index.end());
     try {
-      area.radius = evaluate_expression(radius, names, nullptr);
+      area.radius = evaluator_.evaluate(radius, names, nullptr);
     } catch (const ExpressionError& e) {
       throw ConfigError(locate(n, static_cast<int>(prefix.size()) + e.position()),
                         "COMMUNICATION_AREA: expected circle(R) with R a number or an expression, got '" + text +
@@ -909,6 +909,7 @@ private:
   std::string file_;
   LoadOverrides overrides_;
   WorldConfig world_;
+  mutable ExpressionEvaluator evaluator_;  // evaluating changes nothing the loader shows
   bool default_process_ = false;  // the world's PROCESS
   std::vector<std::string> lines_;  // the source, for columns inside scalars
   mutable std::map<int, SourceLocation> empty_value_key_;  // empty values by their mark: their key's place

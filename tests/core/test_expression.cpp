@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <string>
+#include <utility>
 #include <vector>
 
 using namespace ascari;
@@ -54,6 +56,35 @@ TEST(EvaluateExpression, RandDrawsFromTheGivenStream) {
   EXPECT_LT(x, 1.0);
   EXPECT_NE(x, evaluate_expression("rand(-1, 1)", {}, &a));
   EXPECT_THROW(evaluate_expression("rand(0, 1)", {}, nullptr), ExpressionError);
+}
+
+// One evaluator for many expressions (the config loader's) gives what a parser built afresh
+// for each gives: the same doubles, the same errors, no constant left from the one before, and
+// rand from the stream of each evaluation.
+TEST(ExpressionEvaluator, EvaluationAfterEvaluationAsIfEachWereTheFirst) {
+  ExpressionEvaluator reused;
+  const NamedValues with_i{{"i", 3}, {"N", 8}};
+  for (const char* text : {"0.1*i/N", "_pi*i", "_e+pi", "wrap(7*i)", "hypot(i, N)"})
+    EXPECT_EQ(reused.evaluate(text, with_i, nullptr), evaluate_expression(text, with_i, nullptr)) << text;
+  auto error = [](auto&& evaluate) -> std::pair<std::string, int> {
+    try {
+      evaluate();
+    } catch (const ExpressionError& e) {
+      return {e.what(), e.position()};
+    }
+    return {"no error", -1};
+  };
+  // `i` was a constant of the evaluations above, not of this one.
+  EXPECT_EQ(error([&] { reused.evaluate("2*i", {{"N", 8}}, nullptr); }),
+            error([] { evaluate_expression("2*i", {{"N", 8}}, nullptr); }));
+  EXPECT_NE(error([&] { reused.evaluate("2*i", {{"N", 8}}, nullptr); }).second, -1);
+  RandomStream a(7), b(9), a_again(7), b_again(9);
+  const double from_a = reused.evaluate("rand(0, 1)", {}, &a);
+  const double from_b = reused.evaluate("rand(0, 1)", {}, &b);
+  EXPECT_EQ(from_a, evaluate_expression("rand(0, 1)", {}, &a_again));
+  EXPECT_EQ(from_b, evaluate_expression("rand(0, 1)", {}, &b_again));
+  EXPECT_THROW(reused.evaluate("rand(0, 1)", {}, nullptr), ExpressionError);
+  EXPECT_EQ(reused.evaluate("i + 1", {{"i", 41}}, nullptr), 42.0);
 }
 
 TEST(RandomStream, IsSpecifiedBitForBit) {
