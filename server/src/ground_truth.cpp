@@ -24,9 +24,10 @@ GroundTruth::GroundTruth(const StateDatabase& database, std::optional<double> co
     const std::vector<std::string>& names = database.state_names(i);
     const std::size_t x = state_index(names, "x"), y = state_index(names, "y");
     if (x == names.size() || y == names.size()) continue;
-    entries_.push_back({0, 0, 0, static_cast<std::uint32_t>(tracked_.size())});
-    tracked_.push_back(static_cast<std::uint32_t>(i));
     const std::size_t offset = database.agent(i).state_offset;
+    entries_.push_back({0, 0, 0, static_cast<std::uint32_t>(tracked_.size()), static_cast<std::uint32_t>(offset + x),
+                        static_cast<std::uint32_t>(offset + y)});
+    tracked_.push_back(static_cast<std::uint32_t>(i));
     xy_.emplace_back(offset + x, offset + y);
   }
 }
@@ -39,10 +40,10 @@ void GroundTruth::assign_strips(const StateDatabase& database) {
   // overlap.
   constexpr std::size_t ahead = 8;
   for (std::size_t k = 0; k < entries_.size(); ++k) {
-    if (k + ahead < entries_.size()) __builtin_prefetch(&states[xy_[entries_[k + ahead].agent].first]);
+    if (k + ahead < entries_.size()) __builtin_prefetch(&states[entries_[k + ahead].x_at]);
     Entry& e = entries_[k];
-    e.x = states[xy_[e.agent].first];
-    e.y = states[xy_[e.agent].second];
+    e.x = states[e.x_at];
+    e.y = states[e.y_at];
     const double strip = std::floor(e.x * per_metre);
     e.strip = std::isnan(e.y) || !(std::abs(strip) < 9e18) ? no_position : static_cast<std::int64_t>(strip);
   }

@@ -38,13 +38,14 @@ private:
   struct Entry {
     std::int64_t strip;
     double x, y;
-    std::uint32_t agent;  // index into tracked_
+    std::uint32_t agent;       // index into tracked_
+    std::uint32_t x_at, y_at;  // its x and y in all_states(): read in the entries' order, with no look elsewhere
   };
   void assign_strips(const StateDatabase& database);
   template <class Visit>
   void for_each_close_pair(double distance, Visit&& visit) const;
 
-  std::vector<std::pair<std::size_t, std::size_t>> xy_;  // offsets of x and y in all_states(), per tracked agent
+  std::vector<std::pair<std::size_t, std::size_t>> xy_;  // offsets of x and y in all_states(), per tracked agent, in their order
   std::vector<std::uint32_t> tracked_;                      // agent indices with x and y
   std::vector<Entry> entries_;                              // by (strip, y), kept sorted step to step
   double strip_width_ = 0;                                  // 0: not chosen yet
