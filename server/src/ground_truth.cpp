@@ -28,7 +28,6 @@ GroundTruth::GroundTruth(const StateDatabase& database, std::optional<double> co
     entries_.push_back({0, 0, 0, static_cast<std::uint32_t>(tracked_.size()), static_cast<std::uint32_t>(offset + x),
                         static_cast<std::uint32_t>(offset + y)});
     tracked_.push_back(static_cast<std::uint32_t>(i));
-    xy_.emplace_back(offset + x, offset + y);
   }
 }
 
@@ -82,11 +81,14 @@ void GroundTruth::update(const StateDatabase& database) {
   const double contact = stats_.collision_distance.value_or(0);
   double search = std::max(contact, stats_.min_distance);
   if (std::isinf(search)) {
-    // Any pair's distance bounds the smallest one: start from agents next to each other in the
-    // config, often next to each other in the world too.
+    // Any pair's distance bounds the smallest one: start from entries next to each other, at the
+    // first update the agents next to each other in the config, often next to each other in the
+    // world too (later, every position was NaN so far, and any order will do).
     const std::span<const double> s = database.all_states();
-    for (std::size_t k = 0; k + 1 < tracked_.size(); ++k) {
-      const double d = std::hypot(s[xy_[k].first] - s[xy_[k + 1].first], s[xy_[k].second] - s[xy_[k + 1].second]);
+    for (std::size_t k = 0; k + 1 < entries_.size(); ++k) {
+      const Entry& a = entries_[k];
+      const Entry& b = entries_[k + 1];
+      const double d = std::hypot(s[a.x_at] - s[b.x_at], s[a.y_at] - s[b.y_at]);
       if (d < search) search = std::max(d, contact);
     }
     if (std::isinf(search)) search = 1;  // every position NaN: any width will do

@@ -45,7 +45,6 @@ private:
   template <class Visit>
   void for_each_close_pair(double distance, Visit&& visit) const;
 
-  std::vector<std::pair<std::size_t, std::size_t>> xy_;  // offsets of x and y in all_states(), per tracked agent, in their order
   std::vector<std::uint32_t> tracked_;                      // agent indices with x and y
   std::vector<Entry> entries_;                              // by (strip, y), kept sorted step to step
   double strip_width_ = 0;                                  // 0: not chosen yet
