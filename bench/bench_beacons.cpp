@@ -24,8 +24,10 @@
 //        the all-in-one-step or the silent case of rtf on T = 1 or 2 threads, losT only the
 //        [range, line_of_sight, radio] case of los on T threads, cost:N only
 //        [range] and chain:N only [range, drop, delay] at N = 300, 1000, 3000 or 10000]
-// With RUNS > 1 every run makes all its parts in turn, then the medians (min-max) over the
-// runs are printed. BENCH_WAIT_IDLE=1 waits before each run until the CPUs were >= 90% idle
+// Each run first prints what a cache miss costs then (a chain of loads through 8 MiB), and each
+// real-time figure the share of CPU time the hypervisor took: on a shared virtual machine both
+// change from hour to hour. With RUNS > 1 every run makes all its parts in turn, then the
+// medians (min-max) over the runs are printed. BENCH_WAIT_IDLE=1 waits before each run until the CPUs were >= 90% idle
 // over 3 s (at most 5 minutes), as bench_processes.sh does.
 #include "engine.hpp"
 #include "measure.hpp"
@@ -122,6 +124,7 @@ struct Rate {
   double ns_per_delivery = 0;    // wall time of the steps / deliveries in them
   double us_per_step = 0;
   double deliveries_per_message = 0;
+  double stolen_percent = 0;     // of the machine's CPU time while measuring (bench::stolen_percent)
 };
 
 // Whole broadcast periods (10 steps). Not inlined, so that a profiler can be told to count only
@@ -140,6 +143,7 @@ Rate measure(const std::string& text, unsigned threads, double seconds) {
   const MessageStats& s = engine.message_stats();
   const std::uint64_t sent0 = s.sent, delivered0 = s.delivered;
   std::uint64_t steps = 0;
+  const bench::CpuTimes cpu_before = bench::CpuTimes::now();
   const auto start = Clock::now();
   double elapsed = 0;
   while (elapsed < seconds) {
@@ -147,6 +151,7 @@ Rate measure(const std::string& text, unsigned threads, double seconds) {
     steps += 10;
     elapsed = since(start);
   }
+  const bench::CpuTimes cpu_after = bench::CpuTimes::now();
   const auto sent = static_cast<double>(s.sent - sent0), delivered = static_cast<double>(s.delivered - delivered0);
   Rate r;
   r.rtf = static_cast<double>(steps) * world.time_step / elapsed;
@@ -155,6 +160,7 @@ Rate measure(const std::string& text, unsigned threads, double seconds) {
   r.ns_per_delivery = delivered > 0 ? elapsed * 1e9 / delivered : 0;
   r.us_per_step = elapsed * 1e6 / static_cast<double>(steps);
   r.deliveries_per_message = sent > 0 ? delivered / sent : 0;
+  r.stolen_percent = bench::stolen_percent(cpu_before, cpu_after);
   return r;
 }
 
@@ -234,6 +240,7 @@ void real_time(Figures& f, double seconds, const std::string* only_offset = null
       f.add(name + ": broadcasts/s", r.messages_per_s / 1e3, "{:.1f} k/s");
       f.add(name + ": time per step", r.us_per_step, "{:.0f} us");
       f.add(name + ": deliveries per broadcast", r.deliveries_per_message, "{:.2f}");
+      f.add(name + ": CPU time stolen by the hypervisor", r.stolen_percent, "{:.0f}%");
     }
   }
 }
@@ -263,6 +270,7 @@ void line_of_sight_radio(Figures& f, double seconds, unsigned only_threads = 0) 
     f.add(name + ": deliveries/s", r.deliveries_per_s / 1e6, "{:.3f} M/s");
     f.add(name + ": time per step", r.us_per_step, "{:.0f} us");
     f.add(name + ": deliveries per broadcast", r.deliveries_per_message, "{:.2f}");
+    f.add(name + ": CPU time stolen by the hypervisor", r.stolen_percent, "{:.0f}%");
     if (only_threads) continue;
     const Rate ref = measure(beacon_world(10000, 1000, spread, range_only), threads, seconds);
     const std::string ref_name = fmt::format("10000 beacons, [range] (reference for the above), {} thread{}", threads, threads == 1 ? "" : "s");
@@ -316,6 +324,9 @@ int main(int argc, char** argv) {
   for (int run = 1; run <= runs; ++run) {
     if (wait) bench::wait_idle("bench_beacons");
     if (runs > 1) fmt::print("run {}\n", run);
+    // What a cache miss costs in this run: the figures below depend on it as much as on the code.
+    f.add("machine: ns per dependent load over 8 MiB at random (~20: in the last-level cache; 100+: not)", bench::memory_latency_ns(8),
+          "{:.0f} ns");
     // Start-up first, while no plugin of the run has been loaded yet.
     if (wants("startup")) startup(f);
     if (wants("rtf")) real_time(f, seconds);
