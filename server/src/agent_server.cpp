@@ -258,10 +258,8 @@ void AgentServer::wait_for_agents() {
   };
   while (!missing().empty()) {
     if (io_.run_one_until(deadline) == 0 && Clock::now() >= deadline) {
-      std::string list;
-      for (const std::string& n : missing()) list += (list.empty() ? "" : ", ") + n;
       throw AgentProcessError(fmt::format("agent processes did not connect within {:g} s: {}",
-                                          static_cast<double>(options_.connect_timeout.count()) / 1000.0, list));
+                                          static_cast<double>(options_.connect_timeout.count()) / 1000.0, fmt::join(missing(), ", ")));
     }
   }
   started_ = true;

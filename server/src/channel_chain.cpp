@@ -2,17 +2,15 @@
 
 #include "random.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <map>
 
 namespace ascari {
 
 namespace {
-std::string listed(const std::vector<std::string>& names) {
-  std::string list;
-  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-  return list;
-}
+std::string listed(const std::vector<std::string>& names) { return fmt::format("{}", fmt::join(names, ", ")); }
 
 std::vector<std::string> parameter_names(const PluginDescription& description) {
   std::vector<std::string> known;

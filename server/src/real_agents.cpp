@@ -177,11 +177,9 @@ void RealAgents::take_report(std::size_t slot, std::size_t i, StateDatabase& dat
   const std::span<double> state = database.state(i);
   const AgentInfo& info = database.agent(i);
   if (report.state.size() != state.size()) {
-    std::string names;
-    for (const std::string& s : database.state_names(i)) names += (names.empty() ? "" : ", ") + s;
     return refuse("wrong state size",
                   fmt::format("a state report for '{}' with {} values; its behaviour has {} states ({})", info.name, report.state.size(),
-                              state.size(), names),
+                              state.size(), fmt::join(database.state_names(i), ", ")),
                   database.step());
   }
   const auto bad = std::find_if(report.state.begin(), report.state.end(), [](double x) { return !std::isfinite(x); });
