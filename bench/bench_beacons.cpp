@@ -27,8 +27,8 @@
 // Each run first prints what a cache miss costs then (a chain of loads through 8 MiB), and each
 // real-time figure the share of CPU time the hypervisor took: on a shared virtual machine both
 // change from hour to hour. With RUNS > 1 every run makes all its parts in turn, then the
-// medians (min-max) over the runs are printed. BENCH_WAIT_IDLE=1 waits before each run until the CPUs were >= 90% idle
-// over 3 s (at most 5 minutes), as bench_processes.sh does.
+// medians (min-max) over the runs are printed. BENCH_WAIT_IDLE=1 waits before each run until
+// the CPUs were >= 90% idle over 3 s (at most 5 minutes), as bench_processes.sh does.
 #include "engine.hpp"
 #include "measure.hpp"
 #include "scenario.hpp"

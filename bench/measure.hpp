@@ -72,8 +72,10 @@ inline double memory_latency_ns(std::size_t mib) {
   const auto start = std::chrono::steady_clock::now();
   for (long i = 0; i < loads; ++i) at = next[at];
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  // The end of the chain is used, so that the loads are not optimised away.
-  return seconds * 1e9 / static_cast<double>(loads) + (at == next.size() ? 1 : 0);
+  // Stored where the compiler must assume it is read, so that the loads are not optimised away.
+  volatile std::size_t end_of_chain = at;
+  static_cast<void>(end_of_chain);
+  return seconds * 1e9 / static_cast<double>(loads);
 }
 
 // Sorts v (non-empty) and returns its median.
