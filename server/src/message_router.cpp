@@ -110,7 +110,8 @@ void MessageRouter::fail(const std::exception& e, std::uint64_t step) const {
   throw ChannelError(failure_text(running_.first, running_.second, step, e.what()));
 }
 
-void MessageRouter::Schedule::add(std::uint64_t step, Pending p) {
+std::vector<MessageRouter::Pending>& MessageRouter::Schedule::at(std::uint64_t step) {
+  if (last_ && step == last_step_) return *last_;
   if (buckets_.empty()) first_ = step;
   while (step < first_) {
     buckets_.emplace_front();
@@ -123,11 +124,16 @@ void MessageRouter::Schedule::add(std::uint64_t step, Pending p) {
       spare_.pop_back();
     }
   }
-  buckets_[step - first_].push_back(std::move(p));
+  // Growing a deque at either end leaves its elements where they are: the bucket stays valid
+  // until take_due() removes it.
+  last_step_ = step;
+  last_ = &buckets_[step - first_];
+  return *last_;
 }
 
 void MessageRouter::Schedule::take_due(std::uint64_t step, std::vector<Pending>& out) {
   out.clear();
+  last_ = nullptr;
   while (!buckets_.empty() && first_ <= step) {
     std::vector<Pending>& bucket = buckets_.front();
     if (out.empty()) {
@@ -425,7 +431,7 @@ void MessageRouter::commit_one(const Evaluation& e, std::span<const Candidate> c
   }
   for (const Candidate& c : candidates) {
     if (!c.alive) continue;
-    schedule_.add(routing_step_ + c.due_in, {c.receiver, stored, info.id, c.link});
+    schedule_.at(routing_step_ + c.due_in).emplace_back(c.receiver, stored, info.id, c.link);
     ++stats_.in_flight;
   }
 }
@@ -435,7 +441,7 @@ void MessageRouter::publish(Outbox& outbox, AgentId sender, std::uint64_t sent_s
   for (OutgoingMessage& out : outbox) {
     ++stats_.world_sent;
     const std::shared_ptr<SharedMessage> stored = store(out, sender, sent_step, sent_at);
-    const auto deliver_to = [&](AgentId r) { schedule_.add(sent_step + 1, {r, stored, 0, {}}); };
+    const auto deliver_to = [&](AgentId r) { schedule_.at(sent_step + 1).emplace_back(r, stored, 0, Reception{}); };
     if (out.broadcast) {
       for (AgentId r = 0; r < n; ++r) deliver_to(r);
     } else {

@@ -161,7 +161,9 @@ private:
   // capacity for later steps: scheduling allocates nothing in a steady state.
   class Schedule {
   public:
-    void add(std::uint64_t step, Pending p);
+    // The deliveries due at `step` (after the last take_due()), to add to. Most of a step's
+    // deliveries are due at one step: the bucket asked for last is at hand.
+    std::vector<Pending>& at(std::uint64_t step);
     // Moves the deliveries due at `step` or before into `out` (emptied first), oldest step
     // first; a single due step's by swapping buffers, with no copy.
     void take_due(std::uint64_t step, std::vector<Pending>& out);
@@ -170,6 +172,8 @@ private:
     std::uint64_t first_ = 0;  // the step of buckets_.front()
     std::deque<std::vector<Pending>> buckets_;
     std::vector<std::vector<Pending>> spare_;
+    std::vector<Pending>* last_ = nullptr;  // the bucket at() returned last, until take_due()
+    std::uint64_t last_step_ = 0;
   };
 
   // One COMMUNICATION chain with what the router keeps for it.

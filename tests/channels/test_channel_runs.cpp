@@ -278,8 +278,9 @@ TEST(ChannelRuns, ParameterErrorsInTheConfigNameTheirPlace) {
 // is one `sent` event, each pair offered to a receiver ends delivered or dropped exactly once,
 // a delivery comes at least one step after its sending, and a drop names its stage and reason.
 // Stages that allow it (range, line_of_sight, radio, drop, delay) make their rows and see a
-// step's senders on several threads at once: every event, in the same order, and every count
-// are those of one thread, with walls or without.
+// step's senders on several threads at once: every event, in the same order, what each beacon
+// heard at each step, and every count, per agent and per delay, are those of one thread, with
+// walls or without.
 TEST(ChannelRuns, EveryEventIsTheSameOnOneAndThreeThreads) {
   const std::string lossy_tail = R"(
   - plugin: radio
@@ -315,9 +316,17 @@ TEST(ChannelRuns, EveryEventIsTheSameOnOneAndThreeThreads) {
           lines.push_back(fmt::format("{} {} {}>{} {}B sent {} at {} stage {} '{}' dx {} dy {} rssi {}", static_cast<int>(e.kind),
                                       e.message, e.sender, e.receiver, e.bytes, e.sent_step, e.step, e.stage, e.reason, e.reception.dx,
                                       e.reception.dy, e.reception.rssi));
+        for (std::size_t a = 0; a < world.agents.size(); ++a)
+          lines.push_back(fmt::format("step {} agent {} heard {} from {} gaps {}", k, a, command(engine, a, beacon_heard),
+                                      command(engine, a, beacon_heard_from), command(engine, a, beacon_gaps)));
       }
       const MessageStats& s = engine.message_stats();
-      lines.push_back(fmt::format("sent {} delivered {} dropped {} in flight {}", s.sent, s.delivered, s.dropped, s.in_flight));
+      lines.push_back(fmt::format("sent {} delivered {} dropped {} in flight {} bytes {} {}", s.sent, s.delivered, s.dropped, s.in_flight,
+                                  s.bytes_sent, s.bytes_delivered));
+      for (const AgentMessageStats& a : s.agents)
+        lines.push_back(fmt::format("agent sent {} delivered {} dropped {} received {} bytes {} {}", a.sent, a.delivered, a.dropped,
+                                    a.received, a.bytes_sent, a.bytes_received));
+      for (const auto& [steps, count] : s.delay_steps) lines.push_back(fmt::format("delay {}: {}", steps, count));
       for (const StageStats& st : s.stages)
         for (const auto& [reason, count] : st.reasons) lines.push_back(fmt::format("{}: {} {}", st.plugin, reason, count));
       return std::pair{lines, s.delivered};
