@@ -10,6 +10,7 @@
 #include <cereal/archives/binary.hpp>
 #include <cereal/types/array.hpp>
 #include <cereal/types/map.hpp>
+#include <cereal/types/memory.hpp>
 #include <cereal/types/optional.hpp>
 #include <cereal/types/string.hpp>
 #include <cereal/types/tuple.hpp>
@@ -38,6 +39,32 @@ struct Plan {
   std::tuple<int, std::string> tag;
   template <class A> void serialize(A& a) { a(owner, waypoints, locks, deadline, flags, tag); }
   bool operator==(const Plan&) const = default;
+};
+
+// Values cereal records something about in an archive: a class version (written once per
+// archive), shared pointers (an id per object), a virtual base (serialized once per archive).
+struct Versioned {
+  int value = 0;
+  int added_in_2 = 0;
+  template <class A> void serialize(A& a, const std::uint32_t version) {
+    a(value);
+    if (version >= 2) a(added_in_2);
+  }
+  bool operator==(const Versioned&) const = default;
+};
+
+struct Shared {
+  std::shared_ptr<int> first, second;  // the same object, or not
+  template <class A> void serialize(A& a) { a(first, second); }
+};
+
+struct Base {
+  int base = 0;
+  template <class A> void serialize(A& a) { a(base); }
+};
+struct Derived : virtual Base {
+  int own = 0;
+  template <class A> void serialize(A& a) { a(cereal::virtual_base_class<Base>(this), own); }
 };
 
 // A real agent's setup for transceivers: only messages() matters here.
@@ -88,6 +115,12 @@ void exchange(std::vector<Agent*> agents, double now) {
     a->port_.accept();
   }
 }
+
+}  // namespace
+
+CEREAL_CLASS_VERSION(Versioned, 2)
+
+namespace {
 
 class Transceivers : public ::testing::Test {
 protected:
@@ -298,4 +331,69 @@ TEST_F(Transceivers, BytesThatDoNotDecodeAreRefusedNamingTopicSenderAndType) {
   out.send(plan);
   exchange({&a, &b}, 0.2);
   EXPECT_EQ(in.receive().at(0).data, plan);
+}
+
+// Each message is a cereal archive of its own, even when its values leave something in the
+// archive (a class version, shared pointers, a virtual base) and messages of plain types come
+// between them on the same thread: the bytes are those of a fresh cereal archive each time,
+// and every message decodes as sent.
+TEST_F(Transceivers, MessagesAreArchivesOfTheirOwnWhateverCameBefore) {
+  Sender<Versioned> versioned(a, "versioned");
+  Sender<Shared> shared(a, "shared");
+  Sender<Derived> derived(a, "derived");
+  Sender<Pose> pose(a, "pose");
+  Receiver<Versioned> versioned_in(b, "versioned");
+  Receiver<Shared> shared_in(b, "shared");
+  Receiver<Derived> derived_in(b, "derived");
+  Receiver<Pose> pose_in(b, "pose");
+  const auto cereal_bytes = [](const auto& value) {
+    std::ostringstream out;
+    {
+      cereal::BinaryOutputArchive archive(out);
+      archive(value);
+    }
+    return out.str();
+  };
+  const auto last_sent = [&] {
+    const OutgoingMessage& m = *(a.mailbox_.outbox.end() - 1);
+    return std::string(m.bytes.begin(), m.bytes.end());
+  };
+  for (int k = 0; k < 3; ++k) {
+    SCOPED_TRACE(k);
+    const Versioned v{k, 10 + k};
+    versioned.send(v);
+    EXPECT_EQ(last_sent(), cereal_bytes(v));
+    pose.send(Pose{1.0 * k, 2, 3});
+    const auto one = std::make_shared<int>(k);
+    const Shared same{one, one}, apart{one, std::make_shared<int>(k + 1)};
+    shared.send(same);
+    EXPECT_EQ(last_sent(), cereal_bytes(same));
+    shared.send(apart);
+    Derived d;
+    d.base = 100 + k;
+    d.own = 200 + k;
+    derived.send(d);
+    EXPECT_EQ(last_sent(), cereal_bytes(d));
+    versioned.send(v);  // after everything else, on the same thread
+    EXPECT_EQ(last_sent(), cereal_bytes(v));
+    exchange({&a, &b}, 0.1 * (k + 1));
+
+    const auto& vs = versioned_in.receive();
+    ASSERT_EQ(vs.size(), 2u);
+    EXPECT_EQ(vs[0].data, v);
+    EXPECT_EQ(vs[1].data, v);
+    ASSERT_EQ(pose_in.receive().size(), 1u);
+    const auto& shares = shared_in.receive();
+    ASSERT_EQ(shares.size(), 2u);
+    ASSERT_TRUE(shares[0].data.first && shares[0].data.second);
+    EXPECT_EQ(shares[0].data.first, shares[0].data.second) << "one object, as sent";
+    EXPECT_EQ(*shares[0].data.first, k);
+    ASSERT_TRUE(shares[1].data.first && shares[1].data.second);
+    EXPECT_NE(shares[1].data.first, shares[1].data.second);
+    EXPECT_EQ(*shares[1].data.second, k + 1);
+    const auto& ds = derived_in.receive();
+    ASSERT_EQ(ds.size(), 1u);
+    EXPECT_EQ(ds[0].data.base, 100 + k);
+    EXPECT_EQ(ds[0].data.own, 200 + k);
+  }
 }

@@ -99,8 +99,8 @@ public:
   void send_to(const std::string& agent, const T& message) { send_to(std::span<const std::string>(&agent, 1), message); }
   void send_to(const std::vector<std::string>& agents, const T& message) { send_to(std::span<const std::string>(agents), message); }
   void send_to(std::span<const std::string> agents, const T& message) {
-    // A fresh archive per message: its shared-pointer table must not span messages.
-    detail::ByteOutputArchive archive(buffer_);
+    // An archive as fresh for each message: its tables must not span messages.
+    detail::ByteOutputArchive& archive = detail::next_archive<detail::ByteOutputArchive>(buffer_);
     archive(message);
     port_->send(id_, agents, archive.written());
   }
@@ -146,7 +146,7 @@ public:
       m.sent_at = in.sent_at;
       m.delivered_at = in.delivered_at;
       static_cast<Reception&>(m) = in.reception;
-      detail::ByteInputArchive archive(in.bytes);  // fresh per message, like the sender's
+      detail::ByteInputArchive& archive = detail::next_archive<detail::ByteInputArchive>(in.bytes);  // as fresh, like the sender's
       try {
         archive(m.data);
       } catch (const cereal::Exception& e) {

@@ -5,11 +5,13 @@
 #pragma once
 
 #include <cereal/cereal.hpp>
+#include <cereal/types/base_class.hpp>
 
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <type_traits>
@@ -17,30 +19,79 @@
 
 namespace ascari::detail {
 
-class ByteOutputArchive : public cereal::OutputArchive<ByteOutputArchive, cereal::AllowEmptyClassElision> {
+// What cereal records in an archive while it writes or reads a value, so that the next value
+// depends on it: a class's version (written once per archive), a pointer's id and a polymorphic
+// type's name (the smart pointers), a virtual base (serialized once), deferred data. Every message
+// is an archive of its own; one reused after a message that met none of these is as a fresh one.
+template <class T>
+struct pointer_or_wrapper : std::false_type {};
+template <class T>
+struct pointer_or_wrapper<std::shared_ptr<T>> : std::true_type {};
+template <class T>
+struct pointer_or_wrapper<std::weak_ptr<T>> : std::true_type {};
+template <class T, class D>
+struct pointer_or_wrapper<std::unique_ptr<T, D>> : std::true_type {};
+template <class T>
+struct pointer_or_wrapper<cereal::virtual_base_class<T>> : std::true_type {};
+template <class T>
+struct pointer_or_wrapper<cereal::DeferredData<T>> : std::true_type {};
+
+template <class T, class Archive>
+constexpr bool leaves_state() {
+  namespace t = cereal::traits;
+  using U = std::remove_cvref_t<T>;
+  return pointer_or_wrapper<U>::value || t::has_member_versioned_serialize<U, Archive>::value ||
+         t::has_non_member_versioned_serialize<U, Archive>::value || t::has_member_versioned_save<U, Archive>::value ||
+         t::has_non_member_versioned_save<U, Archive>::value || t::has_member_versioned_save_minimal<U, Archive>::value ||
+         t::has_non_member_versioned_save_minimal<U, Archive>::value || t::has_member_versioned_load<U, Archive>::value ||
+         t::has_non_member_versioned_load<U, Archive>::value || t::has_member_versioned_load_minimal<U, Archive>::value ||
+         t::has_non_member_versioned_load_minimal<U, Archive>::value;
+}
+
+// Set by cereal's prologue() for each value (the free functions below): whether the archive
+// met a value that leaves state in it.
+class ArchiveState {
+public:
+  void mark_state_left() { state_left_ = true; }
+  bool clean() const { return !state_left_; }
+
+private:
+  bool state_left_ = false;
+};
+
+class ByteOutputArchive : public cereal::OutputArchive<ByteOutputArchive, cereal::AllowEmptyClassElision>, public ArchiveState {
 public:
   // Writes over `buffer` from its start, growing it when needed and never shrinking it, so
   // that a buffer kept from message to message stops allocating: the message is the first
   // written() bytes.
-  explicit ByteOutputArchive(std::vector<std::uint8_t>& buffer) : OutputArchive(this), buffer_(buffer) {}
+  explicit ByteOutputArchive(std::vector<std::uint8_t>& buffer) : OutputArchive(this), buffer_(&buffer) {}
+  // The next message, over `buffer`; only while clean().
+  void restart(std::vector<std::uint8_t>& buffer) {
+    buffer_ = &buffer;
+    written_ = 0;
+  }
 
   void saveBinary(const void* data, std::size_t size) {
     if (size == 0) return;  // data may be null then (an empty container's), which memcpy must not see
-    if (buffer_.size() - written_ < size) buffer_.resize(std::max(2 * buffer_.size(), written_ + size));
-    std::memcpy(buffer_.data() + written_, data, size);
+    if (buffer_->size() - written_ < size) buffer_->resize(std::max(2 * buffer_->size(), written_ + size));
+    std::memcpy(buffer_->data() + written_, data, size);
     written_ += size;
   }
-  std::span<const std::uint8_t> written() const { return std::span<const std::uint8_t>(buffer_).first(written_); }
+  std::span<const std::uint8_t> written() const { return std::span<const std::uint8_t>(*buffer_).first(written_); }
 
 private:
-  std::vector<std::uint8_t>& buffer_;
+  std::vector<std::uint8_t>* buffer_;
   std::size_t written_ = 0;
 };
 
-class ByteInputArchive : public cereal::InputArchive<ByteInputArchive, cereal::AllowEmptyClassElision> {
+class ByteInputArchive : public cereal::InputArchive<ByteInputArchive, cereal::AllowEmptyClassElision>, public ArchiveState {
 public:
-  explicit ByteInputArchive(std::span<const std::uint8_t> in)
-      : InputArchive(this), begin_(in.data()), next_(in.data()), end_(in.data() + in.size()) {}
+  explicit ByteInputArchive(std::span<const std::uint8_t> in) : InputArchive(this) { restart(in); }
+  // The next message; only while clean().
+  void restart(std::span<const std::uint8_t> in) {
+    begin_ = next_ = in.data();
+    end_ = in.data() + in.size();
+  }
 
   void loadBinary(void* data, std::size_t size) {
     if (size == 0) return;  // as in saveBinary()
@@ -66,10 +117,33 @@ private:
            std::to_string(next_ - begin_) + " of " + std::to_string(end_ - begin_);
   }
 
-  const std::uint8_t* begin_;
-  const std::uint8_t* next_;
-  const std::uint8_t* end_;
+  const std::uint8_t* begin_ = nullptr;
+  const std::uint8_t* next_ = nullptr;
+  const std::uint8_t* end_ = nullptr;
 };
+
+template <class T>
+void prologue(ByteOutputArchive& archive, const T&) {
+  if constexpr (leaves_state<T, ByteOutputArchive>()) archive.mark_state_left();
+}
+template <class T>
+void prologue(ByteInputArchive& archive, const T&) {
+  if constexpr (leaves_state<T, ByteInputArchive>()) archive.mark_state_left();
+}
+
+// This thread's archive for the next message: building and destroying cereal's tables for
+// each message cost about 200 instructions, more than reading a small message. A fresh one
+// after an archive that was left state (or a message that failed part-way through one).
+template <class Archive, class Target>
+Archive& next_archive(Target&& target) {
+  thread_local std::optional<Archive> archive;
+  if (archive && archive->clean()) {
+    archive->restart(target);
+  } else {
+    archive.emplace(target);
+  }
+  return *archive;
+}
 
 // The glue cereal/archives/binary.hpp gives its binary archives, found by argument-dependent
 // look-up.
