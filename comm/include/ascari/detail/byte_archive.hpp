@@ -122,13 +122,11 @@ private:
   const std::uint8_t* end_ = nullptr;
 };
 
-template <class T>
-void prologue(ByteOutputArchive& archive, const T&) {
-  if constexpr (leaves_state<T, ByteOutputArchive>()) archive.mark_state_left();
-}
-template <class T>
-void prologue(ByteInputArchive& archive, const T&) {
-  if constexpr (leaves_state<T, ByteInputArchive>()) archive.mark_state_left();
+// Chosen over cereal's own no-op prologue for these archives: the more constrained template.
+template <class Archive, class T>
+  requires std::is_base_of_v<ArchiveState, Archive>
+void prologue(Archive& archive, const T&) {
+  if constexpr (leaves_state<T, Archive>()) archive.mark_state_left();
 }
 
 // This thread's archive for the next message: building and destroying cereal's tables for
