@@ -41,11 +41,14 @@
 #include <cstdint>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <numbers>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -312,39 +315,47 @@ int main(int argc, char** argv) {
   const double seconds = argc > 1 ? std::atof(argv[1]) : 2.0;
   const int runs = argc > 2 ? std::max(1, std::atoi(argv[2])) : 1;
   const std::string parts = argc > 3 ? argv[3] : "rtf,startup,cost";
-  auto wants = [&](const char* part) {
-    std::stringstream list(parts);
-    std::string p;
-    while (std::getline(list, p, ','))
-      if (p == part) return true;
-    return false;
-  };
-  const bool wait = std::getenv("BENCH_WAIT_IDLE") && std::string(std::getenv("BENCH_WAIT_IDLE")) == "1";
   Figures f;
+  // Every part, in the order a run makes them: start-up first, while no plugin of the run has
+  // been loaded yet.
+  std::vector<std::pair<std::string, std::function<void()>>> table = {
+      {"startup", [&] { startup(f); }},
+      {"rtf", [&] { real_time(f, seconds); }},
+      {"10hz", [&] { real_time_10hz(f, seconds); }},
+      {"native", [&] { real_time_native(f, seconds); }},
+      {"cost", [&] { cost(f, seconds); }},
+      {"los", [&] { line_of_sight_radio(f, seconds); }}};
+  for (unsigned threads : {1u, 2u}) {
+    table.emplace_back(fmt::format("spread{}", threads), [&, threads] { real_time(f, seconds, &spread, threads); });
+    table.emplace_back(fmt::format("sync{}", threads), [&, threads] { real_time(f, seconds, &none, threads); });
+    table.emplace_back(fmt::format("silent{}", threads), [&, threads] { real_time(f, seconds, &silent, threads); });
+    table.emplace_back(fmt::format("los{}", threads), [&, threads] { line_of_sight_radio(f, seconds, threads); });
+  }
+  for (std::size_t n : {300, 1000, 3000, 10000}) {
+    table.emplace_back(fmt::format("cost:{}", n), [&, n] { cost(f, seconds, n, false); });
+    table.emplace_back(fmt::format("chain:{}", n), [&, n] { cost(f, seconds, n, true); });
+  }
+  std::set<std::string> asked;
+  std::stringstream list(parts);
+  for (std::string part; std::getline(list, part, ',');) {
+    if (std::none_of(table.begin(), table.end(), [&](const auto& entry) { return entry.first == part; })) {
+      std::vector<std::string> names;
+      for (const auto& entry : table) names.push_back(entry.first);
+      fmt::print(stderr, "bench_beacons: unknown part '{}' (parts: {})\n", part, fmt::join(names, ", "));
+      return 2;
+    }
+    asked.insert(part);
+  }
+  if (asked.count("rtf")) asked.insert("10hz");  // rtf includes it
+  const bool wait = std::getenv("BENCH_WAIT_IDLE") && std::string(std::getenv("BENCH_WAIT_IDLE")) == "1";
   for (int run = 1; run <= runs; ++run) {
     if (wait) bench::wait_idle("bench_beacons");
     if (runs > 1) fmt::print("run {}\n", run);
     // What a cache miss costs in this run: the figures below depend on it as much as on the code.
     f.add("machine: ns per dependent load over 8 MiB at random (~20: in the last-level cache; 100+: not)", bench::memory_latency_ns(8),
           "{:.0f} ns");
-    // Start-up first, while no plugin of the run has been loaded yet.
-    if (wants("startup")) startup(f);
-    if (wants("rtf")) real_time(f, seconds);
-    if (wants("rtf") || wants("10hz")) real_time_10hz(f, seconds);
-    if (wants("native")) real_time_native(f, seconds);
-    if (wants("cost")) cost(f, seconds);
-    if (wants("los")) line_of_sight_radio(f, seconds);
-    for (unsigned threads : {1u, 2u}) {
-      if (wants(fmt::format("spread{}", threads).c_str())) real_time(f, seconds, &spread, threads);
-      if (wants(fmt::format("sync{}", threads).c_str())) real_time(f, seconds, &none, threads);
-      if (wants(fmt::format("silent{}", threads).c_str())) real_time(f, seconds, &silent, threads);
-      if (wants(fmt::format("los{}", threads).c_str())) line_of_sight_radio(f, seconds, threads);
-    }
-    // cost:N and chain:N, only [range] or only [range, drop, delay] at that N (for profiling).
-    for (std::size_t n : {300, 1000, 3000, 10000}) {
-      if (wants(fmt::format("cost:{}", n).c_str())) cost(f, seconds, n, false);
-      if (wants(fmt::format("chain:{}", n).c_str())) cost(f, seconds, n, true);
-    }
+    for (const auto& [name, make] : table)
+      if (asked.count(name)) make();
   }
   if (runs > 1) {
     fmt::print("\nmedians over {} runs (min-max):\n", runs);
