@@ -14,17 +14,22 @@
 # bench_beacons binary loads the plugins of the tree it was built in.
 set -euo pipefail
 
+usage() {
+  sed -n '2,14p' "$0" >&2  # the comment above
+  exit 2
+}
+
 rounds=10 seconds=1 max_stolen=2
 while getopts "r:s:m:" option; do
   case $option in
     r) rounds=$OPTARG ;;
     s) seconds=$OPTARG ;;
     m) max_stolen=$OPTARG ;;
-    *) sed -n '2,14p' "$0" >&2; exit 2 ;;
+    *) usage ;;
   esac
 done
 shift $((OPTIND - 1))
-[[ $# -eq 2 ]] || { sed -n '2,14p' "$0" >&2; exit 2; }
+[[ $# -eq 2 ]] || usage
 
 # One run of a side: "MICROSECONDS_PER_STEP STOLEN_PERCENT".
 run() {
