@@ -46,7 +46,7 @@ void control(benchmark::State& bench) {
   }
   for (auto& law : laws) law->init();
   for (auto _ : bench) {
-    for (std::size_t i = 0; i < db.size(); ++i) laws[i]->control(0.0, 0, db.state(i), db.command(i));
+    for (std::size_t i = 0; i < db.size(); ++i) laws[i]->control(0.0, 0, db.state(i), db.command(i), false);
     benchmark::ClobberMemory();
   }
   bench.SetItemsProcessed(bench.iterations() * static_cast<std::int64_t>(db.size()));

@@ -35,7 +35,7 @@ ascari_add_test(test_channels channels/test_channel_models.cpp channels/test_cha
   channels/allocation_counter.cpp)
 add_dependencies(test_channels ideal range drop delay bandwidth burst_loss radio schedule line_of_sight beacon)
 ascari_add_test(test_transceiver comm/test_transceiver.cpp)
-ascari_add_test(test_messaging comm/test_messaging.cpp)
+ascari_add_test(test_messaging comm/test_messaging.cpp server/test_idle_laws.cpp)
 add_dependencies(test_messaging ascari-agent)
 ascari_add_test(test_applications applications/test_consensus_rendezvous.cpp applications/test_collision_avoidance.cpp)
 add_dependencies(test_applications consensus rendezvous collision_avoidance range drop)

@@ -179,8 +179,9 @@ void AgentProcess::run() {
           throw AgentLinkError("the server broke the protocol: a state of the wrong agent or size");
         for (wire::Delivery& d : states.agents[k].inbox) from_frame(std::move(d), topics, directory, inboxes[k]);
         inboxes[k].hand_over(mailboxes[k]);
+        const bool mail = !mailboxes[k].inbox.empty();
         ports[k]->accept();
-        if (laws[k]) laws[k]->control(states.time, h.step, states.agents[k].state, commands.agents[k].command);
+        if (laws[k]) laws[k]->control(states.time, h.step, states.agents[k].state, commands.agents[k].command, mail);
         std::vector<wire::Outgoing>& sent = commands.agents[k].outbox;
         sent.resize(mailboxes[k].outbox.size());
         for (std::size_t m = 0; m < sent.size(); ++m) to_frame(mailboxes[k].outbox.begin()[m], topics, sent[m]);

@@ -28,7 +28,7 @@ void ControlLawHost::init() {
   guarded(0, "init", [&] { law_->init(*this); });
 }
 
-void ControlLawHost::control(ControlLaw& law, double time, std::uint64_t step, std::span<const double> state,
+double ControlLawHost::control(ControlLaw& law, double time, std::uint64_t step, std::span<const double> state,
                              std::span<double> command) {
   ControlStep now(*this);
   now.bind(time, step, state, command);
@@ -37,9 +37,11 @@ void ControlLawHost::control(ControlLaw& law, double time, std::uint64_t step, s
     if (!std::isfinite(command[k]))
       throw ControlLawError(agent_->name, step, "control law set command '" + behavior_->commands[k] + "' to a non-finite value (" +
                                                     std::to_string(command[k]) + ")");
+  return now.idle_until();
 }
 
 void ControlLawHost::reset() {
+  idle_until_ = -std::numeric_limits<double>::infinity();
   guarded(0, "reset", [&] { law_->reset(); });
 }
 

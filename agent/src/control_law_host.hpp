@@ -9,6 +9,7 @@
 
 #include <ascari/control_law.hpp>
 
+#include <limits>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -34,13 +35,18 @@ public:
   ControlLawHost(const WorldConfig& world, const AgentConfig& agent, PluginLoader& plugins, MessagePort& port);
 
   void init();
-  void control(double time, std::uint64_t step, std::span<const double> state, std::span<double> command) {
-    control(*law_, time, step, state, command);
+  // At a control step: runs the law unless it asked to idle (ControlStep::idle_until) past
+  // `time` and no message was delivered to the agent for this step (`mail`).
+  void control(double time, std::uint64_t step, std::span<const double> state, std::span<double> command, bool mail) {
+    if (runs(time, idle_until_, mail)) idle_until_ = control(*law_, time, step, state, command);
   }
-  // The same with the law at hand: for a pass over thousands of agents, which keeps their laws'
-  // addresses side by side. The host's own object is then read only when something goes wrong
-  // (with 10,000 agents each object a step reads is a cache miss).
-  void control(ControlLaw& law, double time, std::uint64_t step, std::span<const double> state, std::span<double> command);
+  // Whether a law that asked to idle until `idle_until` runs at a control step at `time`.
+  static bool runs(double time, double idle_until, bool mail) { return mail || !(time < idle_until); }
+  // Runs the law at hand, whatever it asked, and returns until when it asked to idle: for a
+  // pass over thousands of agents, which keeps their laws' addresses and idle times side by
+  // side. The host's own object is then read only when something goes wrong (with 10,000
+  // agents each object a step reads is a cache miss).
+  double control(ControlLaw& law, double time, std::uint64_t step, std::span<const double> state, std::span<double> command);
   void reset();
   void destroy();
 
@@ -75,6 +81,7 @@ private:
   const BehaviorConfig* behavior_;
   MessagePort* port_;
   PluginObject<ControlLaw> law_;
+  double idle_until_ = -std::numeric_limits<double>::infinity();
   bool destroyed_ = false;
 };
 

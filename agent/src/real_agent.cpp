@@ -293,8 +293,9 @@ RealAgentSummary RealAgent::run(const std::atomic<bool>& stop) {
     const double now = static_cast<double>(k) * period;
     p.robot->read(state);
     p.take_datagrams(now, summary);
+    const bool mail = !p.mailbox.inbox.empty();
     p.port.accept();
-    if (p.law) p.law->control(now, k, state, command);
+    if (p.law) p.law->control(now, k, state, command, mail);
     p.robot->drive(command);
     p.send_outbox(now, summary);
     if (p.server) p.link.send(*p.server, wire::FrameType::state_report, wire::StateReport{p.agent.name, now, state});

@@ -154,6 +154,10 @@ public:
   // At the start of a control step: the mailbox's inbox becomes readable (and the messages
   // taken at the previous step are released).
   void accept();
+  // Whether the last inbox is still to be sorted into its topics (a law that did not take all
+  // of it): accept() must then run before its producer fills the mailbox twice more, although
+  // nothing new came.
+  bool holds_untaken_inbox() const { return !fresh_.empty() && !fresh_taken_; }
 
   std::uint32_t open_topic(std::string_view topic, const TypeTag& type) override;
   void send(std::uint32_t topic, std::span<const std::string> to, std::span<const std::uint8_t> bytes) override;

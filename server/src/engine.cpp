@@ -41,6 +41,7 @@ Engine::Engine(const WorldConfig& world, PluginLoader& plugins, unsigned threads
     if (control_laws_.back()) control_laws_.back()->init();
     laws_.push_back(control_laws_.back() ? &control_laws_.back()->law() : nullptr);
   }
+  idle_.resize(world.agents.size());
   for (unsigned w = 0; w < pool_.size(); ++w) workspaces_.emplace_back(models_);
   for (std::size_t k = 0; k < world.world_plugins.size(); ++k) {
     world_plugins_.push_back(std::make_unique<WorldPluginHost>(world, k, plugins, directory_, topics_));
@@ -69,9 +70,10 @@ void Engine::finish() {
 // are rarely in the cache, this took a third to three quarters off a step (docs/performance.md).
 constexpr std::size_t prefetch_distance = 8;
 
-void Engine::prefetch_control(std::size_t i, std::size_t end) const {
+void Engine::prefetch_control(std::size_t i, std::size_t end, double t) const {
   const std::size_t j = i + prefetch_distance;
   if (j >= end) return;
+  if (!ControlLawHost::runs(t, idle_[j].until, !mailboxes_[j].inbox.empty())) return;  // passed by
   if (const ControlLaw* law = laws_[j]) ControlLawHost::prefetch(*law);
   for (const IncomingMessage& m : mailboxes_[j].inbox.messages) {
     __builtin_prefetch(m.bytes.data());
@@ -81,11 +83,21 @@ void Engine::prefetch_control(std::size_t i, std::size_t end) const {
 
 void Engine::control(std::size_t begin, std::size_t end, double t, std::uint64_t k) {
   for (std::size_t i = begin; i < end; ++i) {
-    prefetch_control(i, end);
+    prefetch_control(i, end, t);
     if (!laws_[i] || database_.frozen(i)) continue;
+    Idle& idle = idle_[i];
+    if (!ControlLawHost::runs(t, idle.until, !mailboxes_[i].inbox.empty())) {
+      // Its port is not even looked at, unless it must sort what the law left untaken.
+      if (idle.inbox_untaken) {
+        ports_[i].accept();
+        idle.inbox_untaken = false;
+      }
+      continue;
+    }
     ports_[i].accept();
     // The host's object is not read: its law's address is at hand.
-    control_laws_[i]->control(*laws_[i], t, k, database_.state(i), database_.command(i));
+    idle.until = control_laws_[i]->control(*laws_[i], t, k, database_.state(i), database_.command(i));
+    idle.inbox_untaken = ports_[i].holds_untaken_inbox();
   }
 }
 
@@ -183,6 +195,7 @@ void Engine::reset() {
   database_.reset(*world_);
   ground_truth_ = GroundTruth(database_, world_->collision_distance);
   for (Mailbox& m : mailboxes_) m = Mailbox{};
+  idle_.assign(idle_.size(), Idle{});
   for (auto& law : control_laws_)
     if (law) law->reset();
   for (auto& w : world_plugins_) w->reset();

@@ -16,6 +16,7 @@
 #include "world_plugin_host.hpp"
 #include "worker_pool.hpp"
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -76,7 +77,7 @@ public:
 
 private:
   void control(std::size_t begin, std::size_t end, double t, std::uint64_t k);
-  void prefetch_control(std::size_t i, std::size_t end) const;
+  void prefetch_control(std::size_t i, std::size_t end, double t) const;
   void update_world();  // before the control laws, at a control step
   void integrate(unsigned worker, std::size_t begin, std::size_t end, double t);
   template <class Pass>
@@ -101,6 +102,12 @@ private:
   std::vector<IntegrationRun> integration_runs_;
   std::vector<std::unique_ptr<ControlLawHost>> control_laws_;  // null for agents without CONTROLLER
   std::vector<ControlLaw*> laws_;  // theirs, side by side for the control pass; null as above
+  // Per agent, side by side: whether the control pass may pass an agent by without mail.
+  struct Idle {
+    double until = -std::numeric_limits<double>::infinity();  // what its law asked (ControlStep::idle_until)
+    bool inbox_untaken = false;  // its port must still sort what was delivered (MailboxPort::holds_untaken_inbox)
+  };
+  std::vector<Idle> idle_;
   std::vector<std::unique_ptr<WorldPluginHost>> world_plugins_;
   std::vector<Workspace> workspaces_;                          // one per thread
   WorkerPool pool_;

@@ -11,6 +11,7 @@
 #include <ascari/value.hpp>
 
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -86,6 +87,12 @@ public:
   double command(CommandId id) const { return command_[id.index]; }
   std::span<const double> commands() const { return command_; }
 
+  // The law has nothing to do before simulated time `time` unless a message comes: control()
+  // is not called at the control steps before then at which no message is delivered to this
+  // agent (commands keep their values). Asked anew at every call: without it, control() runs
+  // at the next control step.
+  void idle_until(double time) { idle_until_ = time; }
+
   // For the host that runs the law.
   void bind(double time, std::uint64_t step, std::span<const double> state, std::span<double> command) {
     time_ = time;
@@ -93,6 +100,7 @@ public:
     state_ = state;
     command_ = command;
   }
+  double idle_until() const { return idle_until_; }
 
 private:
   const AgentSetup* agent_;
@@ -100,6 +108,7 @@ private:
   std::uint64_t step_ = 0;
   std::span<const double> state_;
   std::span<double> command_;
+  double idle_until_ = -std::numeric_limits<double>::infinity();
 };
 
 // Derive from this, give the class a static describe() (see plugin.hpp), export it with
@@ -112,7 +121,8 @@ public:
   virtual ~ControlLaw() = default;
   // Once, before the first step: read parameters, resolve state and command names.
   virtual void init(AgentSetup& /*agent*/) {}
-  // At every control step (every CONTROL_PERIOD seconds of simulated time).
+  // At every control step (every CONTROL_PERIOD seconds of simulated time), unless it asked
+  // to idle (ControlStep::idle_until).
   virtual void control(ControlStep& /*step*/) {}
   // When the simulation is reset to its initial state.
   virtual void reset() {}

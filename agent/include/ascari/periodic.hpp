@@ -14,15 +14,18 @@ public:
   // after `t`, counted from the offset (no drift from summing), so a period shorter than the
   // control period is due at every control step.
   bool due(double t) {
-    // Well below any time step, so that k * TIME_STEP meets n * period.
-    const double tolerance = 1e-6 * period_;
-    if (t + tolerance < next_) return false;
-    next_ = offset_ + (std::floor((t + tolerance - offset_) / period_) + 1) * period_;
+    if (t + tolerance() < next_) return false;
+    next_ = offset_ + (std::floor((t + tolerance() - offset_) / period_) + 1) * period_;
     return true;
   }
   void reset() { next_ = offset_; }
+  // A time at or just before the first at which due() is true again: for
+  // ControlStep::idle_until, which may wake a law early but never late.
+  double next() const { return next_ - 2 * tolerance(); }
 
 private:
+  // Well below any time step, so that k * TIME_STEP meets n * period.
+  double tolerance() const { return 1e-6 * period_; }
   double period_, offset_, next_;
 };
 

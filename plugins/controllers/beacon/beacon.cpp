@@ -26,7 +26,8 @@
 // the behaviour has control commands of these names, the counters are written there at every
 // control step, so that tests and records can see them: beacon_sent, beacon_heard,
 // beacon_heard_from, beacon_gaps. The counts are also metrics of the run (beacons_sent,
-// beacons_heard, beacon_gaps in --stats).
+// beacons_heard, beacon_gaps in --stats). Between its broadcasts it idles
+// (ControlStep::idle_until): it runs only when a message comes or the next broadcast is due.
 #include <ascari/periodic.hpp>
 #include <ascari/transceiver.hpp>
 
@@ -147,6 +148,8 @@ public:
     if (heard_out_ != absent) step.command(ascari::CommandId{heard_out_}, static_cast<double>(heard_));
     if (heard_from_out_ != absent) step.command(ascari::CommandId{heard_from_out_}, static_cast<double>(next_counter_.size()));
     if (gaps_out_ != absent) step.command(ascari::CommandId{gaps_out_}, static_cast<double>(gaps_));
+    // Until the next broadcast only a message changes anything here.
+    step.idle_until(broadcast_.next());
   }
 
   void reset() override {
