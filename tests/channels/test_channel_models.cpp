@@ -898,7 +898,7 @@ void each_decision_is_the_formulas(bool qpsk) {
     for (AgentId r = 0; r < n; ++r) {
       if (r == s || dice() % 3) continue;
       const auto [u1, u2, u3] = random.uniforms<3>(s, r);
-      const double d = std::hypot(w.views[r].x - w.views[s].x, w.views[r].y - w.views[s].y);
+      const double dx = w.views[r].x - w.views[s].x, dy = w.views[r].y - w.views[s].y, d = std::sqrt(dx * dx + dy * dy);
       const double power = -40 - 10.0 * 3 * std::log10(std::max(d, 1.0)) -
                            5 * std::sqrt(-2.0 * std::log1p(-u1)) * std::cos(2.0 * 3.141592653589793 * u2);
       const double snr = std::pow(10.0, (power + 90) / 10.0);

@@ -123,7 +123,8 @@ public:
     const auto [u1, u2, u3] = random_.uniforms<3>(message.sender, receiver);
     if (message.sender >= agents_.size() || receiver >= agents_.size()) return;
     const ascari::AgentView &s = agents_[message.sender], &r = agents_[receiver];
-    const double d = std::hypot(r.x - s.x, r.y - s.y);
+    // Not std::hypot: several times slower, and positions in metres neither overflow nor underflow.
+    const double dx = r.x - s.x, dy = r.y - s.y, d = std::sqrt(dx * dx + dy * dy);
     if (!std::isfinite(d)) return;
     const double shadow = parameters_.shadowing * std::sqrt(-2.0 * std::log1p(-u1)) * std::cos(2.0 * std::numbers::pi * u2);
     const double power = received_power(d) - shadow - verdict.attenuation();
