@@ -22,7 +22,6 @@
 #include <fstream>
 #include <map>
 #include <numbers>
-#include <thread>
 
 using namespace ascari;
 
@@ -146,11 +145,7 @@ TEST(Messaging, ProcessesExchangeMessagesLikeThreadsThroughALossyChannel) {
   const std::string port_file = test::temp_path("chat-port");
   test::Process p({server, config, "--quiet", "--stats", processes_stats, "--port", "0", "--port-file", port_file,
                    "--process-agents", "t_1,t_2,t_4"});
-  std::string port;
-  for (int k = 0; k < 500 && port.empty(); ++k) {
-    std::ifstream(port_file) >> port;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  const std::string port = test::wait_for_port_file(port_file);
   test::Process a({ASCARI_BIN_DIR "/ascari-agent", config, "--agent", "t_1", "--server", "127.0.0.1:" + port});
   test::Process b({ASCARI_BIN_DIR "/ascari-agent", config, "--agent", "t_2,t_4", "--server", "127.0.0.1:" + port});
   EXPECT_EQ(p.wait().exit_code, 0);

@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <thread>
 
 using namespace ascari;
 
@@ -138,11 +137,7 @@ TEST(IdleLaws, IdleLawsGiveTheSameRecordInThreadsAndProcesses) {
   std::filesystem::remove(port_file);
   test::Process p({server, config, "--quiet", "--record", processes, "--port", "0", "--port-file", port_file, "--process-agents",
                    "s1,s2,s7"});
-  std::string port;
-  for (int k = 0; k < 500 && port.empty(); ++k) {
-    std::ifstream(port_file) >> port;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  const std::string port = test::wait_for_port_file(port_file);
   test::Process a({ASCARI_BIN_DIR "/ascari-agent", config, "--agent", "s1", "--server", "127.0.0.1:" + port});
   test::Process b({ASCARI_BIN_DIR "/ascari-agent", config, "--agent", "s2,s7", "--server", "127.0.0.1:" + port});
   EXPECT_EQ(p.wait().exit_code, 0);
