@@ -142,15 +142,8 @@ TEST(Messaging, ProcessesExchangeMessagesLikeThreadsThroughALossyChannel) {
   const std::string server = ASCARI_BIN_DIR "/ascari-server";
   const std::string threads_stats = test::temp_path("chat-threads.json"), processes_stats = test::temp_path("chat-processes.json");
   ASSERT_EQ(test::run({server, config, "--quiet", "--stats", threads_stats}).exit_code, 0);
-  const std::string port_file = test::temp_path("chat-port");
-  test::Process p({server, config, "--quiet", "--stats", processes_stats, "--port", "0", "--port-file", port_file,
-                   "--process-agents", "t_1,t_2,t_4"});
-  const std::string port = test::wait_for_port_file(port_file);
-  test::Process a({ASCARI_BIN_DIR "/ascari-agent", config, "--agent", "t_1", "--server", "127.0.0.1:" + port});
-  test::Process b({ASCARI_BIN_DIR "/ascari-agent", config, "--agent", "t_2,t_4", "--server", "127.0.0.1:" + port});
-  EXPECT_EQ(p.wait().exit_code, 0);
-  EXPECT_EQ(a.wait().exit_code, 0);
-  EXPECT_EQ(b.wait().exit_code, 0);
+  const test::ProcessResult r = test::run_with_agent_processes(config, {"--quiet", "--stats", processes_stats}, {"t_1", "t_2,t_4"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   auto threads = nlohmann::json::parse(test::read_file(threads_stats));
   auto processes = nlohmann::json::parse(test::read_file(processes_stats));
   EXPECT_EQ(threads["messages_sent"], 600);

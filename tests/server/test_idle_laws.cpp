@@ -7,7 +7,6 @@
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -133,16 +132,8 @@ TEST(IdleLaws, IdleLawsGiveTheSameRecordInThreadsAndProcesses) {
   const std::string one = test::temp_path("idle-1.csv"), two = test::temp_path("idle-2.csv"), processes = test::temp_path("idle-p.csv");
   ASSERT_EQ(test::run({server, config, "--quiet", "--record", one}).exit_code, 0);
   ASSERT_EQ(test::run({server, config, "--quiet", "--threads", "2", "--record", two}).exit_code, 0);
-  const std::string port_file = test::temp_path("idle-port");
-  std::filesystem::remove(port_file);
-  test::Process p({server, config, "--quiet", "--record", processes, "--port", "0", "--port-file", port_file, "--process-agents",
-                   "s1,s2,s7"});
-  const std::string port = test::wait_for_port_file(port_file);
-  test::Process a({ASCARI_BIN_DIR "/ascari-agent", config, "--agent", "s1", "--server", "127.0.0.1:" + port});
-  test::Process b({ASCARI_BIN_DIR "/ascari-agent", config, "--agent", "s2,s7", "--server", "127.0.0.1:" + port});
-  EXPECT_EQ(p.wait().exit_code, 0);
-  EXPECT_EQ(a.wait().exit_code, 0);
-  EXPECT_EQ(b.wait().exit_code, 0);
+  const test::ProcessResult r = test::run_with_agent_processes(config, {"--quiet", "--record", processes}, {"s1", "s2,s7"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string reference = test::read_file(one);
   EXPECT_EQ(std::count(reference.begin(), reference.end(), '\n'), 1 + 81 * 12);
   EXPECT_EQ(first_difference(reference, test::read_file(two)), "");

@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -114,6 +115,32 @@ std::string wait_for_port_file(const std::string& path, std::chrono::millisecond
     if (port.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   return port;
+}
+
+ProcessResult run_with_agent_processes(const std::string& config, const std::vector<std::string>& server_flags,
+                                       const std::vector<std::string>& processes) {
+  static int count = 0;
+  const std::string port_file = temp_path("agent-processes-port-" + std::to_string(++count));
+  std::string all;
+  for (const std::string& agents : processes) all += (all.empty() ? "" : ",") + agents;
+  std::vector<std::string> argv = {ASCARI_BIN_DIR "/ascari-server", config, "--port", "0", "--port-file", port_file, "--process-agents", all};
+  argv.insert(argv.end(), server_flags.begin(), server_flags.end());
+  Process server(argv);
+  const std::string port = wait_for_port_file(port_file);
+  std::vector<std::unique_ptr<Process>> agent_processes;
+  if (!port.empty())
+    for (const std::string& agents : processes)
+      agent_processes.push_back(
+          std::make_unique<Process>(std::vector<std::string>{ASCARI_BIN_DIR "/ascari-agent", config, "--agent", agents, "--server", "127.0.0.1:" + port}));
+  ProcessResult result = server.wait();
+  for (auto& agent : agent_processes) {
+    const ProcessResult r = agent->wait();
+    if (r.exit_code != 0 && result.exit_code == 0) {
+      result.exit_code = r.exit_code;
+      result.err += "an agent process failed: " + r.err;
+    }
+  }
+  return result;
 }
 
 std::string temp_path(const std::string& name) {

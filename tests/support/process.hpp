@@ -47,6 +47,12 @@ std::string read_file(const std::string& path);
 // The port a server wrote to its --port-file (written whole), once it is there; empty when it
 // is not there within `deadline`.
 std::string wait_for_port_file(const std::string& path, std::chrono::milliseconds deadline = std::chrono::seconds(10));
+// Runs ascari-server CONFIG with `server_flags` and the agents of `processes` in agent
+// processes, one ascari-agent per entry (a comma-separated list of agents each), all to their
+// end. The server's result; a failing agent process's exit status and errors when the server's
+// was 0.
+ProcessResult run_with_agent_processes(const std::string& config, const std::vector<std::string>& server_flags,
+                                       const std::vector<std::string>& processes);
 std::string temp_path(const std::string& name);  // a fresh path in a per-test-process folder
 // A loopback UDP port nobody uses right now (the kernel's choice, released at once), for a
 // real agent's ADDRESS.
