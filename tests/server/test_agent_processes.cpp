@@ -2,6 +2,7 @@
 // loopback: equivalence with thread mode, faults under each policy, and strangers on the port.
 #include "frame_codec.hpp"
 #include "process.hpp"
+#include "record.hpp"
 
 #include <ascari/plugin.hpp>
 
@@ -151,8 +152,8 @@ TEST(AgentProcesses, RecordIsByteIdenticalForThreadsProcessesAndAMix) {
   }
   const std::string reference = read_file(threads);
   EXPECT_EQ(count_rows(reference), 301 * 10);
-  EXPECT_EQ(reference, read_file(processes));
-  EXPECT_EQ(reference, read_file(mixed));
+  EXPECT_EQ(first_difference(reference, read_file(processes)), "");
+  EXPECT_EQ(first_difference(reference, read_file(mixed)), "");
 }
 
 TEST(AgentProcesses, TheServersSeedReachesTheAgents) {
@@ -163,7 +164,7 @@ TEST(AgentProcesses, TheServersSeedReachesTheAgents) {
   auto agent = start_agent(config, "r_0,r_5", server);
   ASSERT_EQ(server.process->wait().exit_code, 0);
   EXPECT_EQ(agent->wait().exit_code, 0);
-  EXPECT_EQ(read_file(threads), read_file(processes));
+  EXPECT_EQ(first_difference(read_file(threads), read_file(processes)), "");
 }
 
 TEST(AgentProcesses, AKilledAgentStopsTheRunUnderStop) {

@@ -2,13 +2,13 @@
 // them, the mail they leave untaken meanwhile, and the same runs in threads and processes.
 #include "engine.hpp"
 #include "process.hpp"
+#include "record.hpp"
 
 #include <ascari/periodic.hpp>
 
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <sstream>
 
 using namespace ascari;
 
@@ -36,17 +36,6 @@ std::string idle_world(const std::string& agents, const std::string& settings = 
 std::string idler(const std::string& name, double x, const std::string& parameters, const std::string& law = "idling_law") {
   return "  - {agent: " + name + ", BEHAVIOR: idler, CONTROLLER: " + law + ", COMMUNICATION_AREA: circle(1), INITIAL: {x: " +
          std::to_string(x) + ", y: 0, n: 0, h: 0, g: 0}" + parameters + "}\n";
-}
-
-// The first line where two records differ, or "" when they do not.
-std::string first_difference(const std::string& a, const std::string& b) {
-  std::istringstream in_a(a), in_b(b);
-  std::string line_a, line_b;
-  for (int line = 1;; ++line) {
-    const bool more_a = static_cast<bool>(std::getline(in_a, line_a)), more_b = static_cast<bool>(std::getline(in_b, line_b));
-    if (!more_a && !more_b) return "";
-    if (more_a != more_b || line_a != line_b) return "line " + std::to_string(line) + ": '" + line_a + "' against '" + line_b + "'";
-  }
 }
 
 struct World {
@@ -136,8 +125,8 @@ TEST(IdleLaws, IdleLawsGiveTheSameRecordInThreadsAndProcesses) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string reference = test::read_file(one);
   EXPECT_EQ(std::count(reference.begin(), reference.end(), '\n'), 1 + 81 * 12);
-  EXPECT_EQ(first_difference(reference, test::read_file(two)), "");
-  EXPECT_EQ(first_difference(reference, test::read_file(processes)), "");
+  EXPECT_EQ(test::first_difference(reference, test::read_file(two)), "");
+  EXPECT_EQ(test::first_difference(reference, test::read_file(processes)), "");
 }
 
 TEST(IdleLaws, PeriodicNextIsNeverAfterTheTimeItIsDueAt) {

@@ -52,4 +52,14 @@ std::map<std::string, std::vector<CsvRow>> read_record(const std::string& path) 
   return rows;
 }
 
+std::string first_difference(const std::string& a, const std::string& b) {
+  std::istringstream in_a(a), in_b(b);
+  std::string line_a, line_b;
+  for (int line = 1;; ++line) {
+    const bool more_a = static_cast<bool>(std::getline(in_a, line_a)), more_b = static_cast<bool>(std::getline(in_b, line_b));
+    if (!more_a && !more_b) return "";
+    if (more_a != more_b || line_a != line_b) return "line " + std::to_string(line) + ": '" + line_a + "' against '" + line_b + "'";
+  }
+}
+
 }  // namespace ascari::test

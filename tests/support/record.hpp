@@ -15,5 +15,8 @@ using CsvRow = std::map<std::string, double>;
 std::vector<CsvRow> read_csv(const std::string& path);
 // The server's record: per agent, its rows (every column but `agent`).
 std::map<std::string, std::vector<CsvRow>> read_record(const std::string& path);
+// The first line where two texts (records) differ, with both lines, or "" when they are equal:
+// what a failing byte-for-byte comparison of two records reports, instead of both whole.
+std::string first_difference(const std::string& a, const std::string& b);
 
 }  // namespace ascari::test
