@@ -8,6 +8,7 @@ set(ASCARI_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_library(ascari_test_support STATIC support/process.cpp support/record.cpp)
 target_include_directories(ascari_test_support PUBLIC support)
+target_link_libraries(ascari_test_support PUBLIC GTest::gtest)
 target_compile_definitions(ascari_test_support PRIVATE ASCARI_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 
 function(ascari_add_test name)

@@ -9,6 +9,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <gtest/gtest.h>
+
 #include <cerrno>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +18,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <thread>
 
 extern char** environ;
@@ -143,15 +146,29 @@ ProcessResult run_with_agent_processes(const std::string& config, const std::vec
   return result;
 }
 
-std::string temp_path(const std::string& name) {
-  static const std::filesystem::path folder = [] {
-    auto p = std::filesystem::temp_directory_path() / ("ascari-test-" + std::to_string(getpid()));
+namespace {
+
+// A test process's files, removed when it ends unless a test failed (they may tell why). ctest
+// runs every test in a process of its own: thousands of folders a run otherwise.
+struct TestFolder {
+  std::filesystem::path path = std::filesystem::temp_directory_path() / ("ascari-test-" + std::to_string(getpid()));
+  pid_t owner = getpid();  // not a forked child's to remove
+  TestFolder() {
     // A pid comes back: what an earlier process left here (a port file) must not be read as ours.
-    std::filesystem::remove_all(p);
-    std::filesystem::create_directories(p);
-    return p;
-  }();
-  return (folder / name).string();
+    std::filesystem::remove_all(path);
+    std::filesystem::create_directories(path);
+  }
+  ~TestFolder() {
+    std::error_code ignored;
+    if (getpid() == owner && !::testing::UnitTest::GetInstance()->Failed()) std::filesystem::remove_all(path, ignored);
+  }
+};
+
+}  // namespace
+
+std::string temp_path(const std::string& name) {
+  static const TestFolder folder;
+  return (folder.path / name).string();
 }
 
 int free_udp_port() {

@@ -53,7 +53,8 @@ std::string wait_for_port_file(const std::string& path, std::chrono::millisecond
 // was 0.
 ProcessResult run_with_agent_processes(const std::string& config, const std::vector<std::string>& server_flags,
                                        const std::vector<std::string>& processes);
-std::string temp_path(const std::string& name);  // a fresh path in a per-test-process folder
+// A fresh path in a per-test-process folder, removed at the end unless a test failed.
+std::string temp_path(const std::string& name);
 // A loopback UDP port nobody uses right now (the kernel's choice, released at once), for a
 // real agent's ADDRESS.
 int free_udp_port();
