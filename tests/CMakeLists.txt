@@ -26,6 +26,7 @@ endfunction()
 ascari_add_test(test_core
   core/test_value.cpp
   core/test_expression.cpp
+  core/test_trig.cpp
   core/test_integration.cpp
   core/test_plugin_loader.cpp)
 ascari_add_test(test_config config/test_world_loader.cpp config/test_bad_configs.cpp)

@@ -1,6 +1,7 @@
 #include "expression.hpp"
 
 #include "random.hpp"
+#include "trig.hpp"
 
 #include <muParser.h>
 
@@ -14,9 +15,10 @@ namespace ascari {
 
 namespace {
 
-// The parsers' sine and cosine (muparser's own, defined again so that translate() knows them).
-double sin_of(double x) { return std::sin(x); }
-double cos_of(double x) { return std::cos(x); }
+// The parsers' sine and cosine: trig's, whose doubles do not depend on how many values are
+// taken together, so that the batch gives those of one by one (and translate() knows them).
+double sin_of(double x) { return trig::sin(x); }
+double cos_of(double x) { return trig::cos(x); }
 
 enum class Trig { none, sin, cos };
 
@@ -34,7 +36,8 @@ struct Instruction {
   std::size_t variable = 0;         // cmVAR, cmVARMUL, cmVARPOWn: its column
   double factor = 0, offset = 0;    // cmVARMUL: variable * factor + offset; cmVAL: offset
   mu::generic_callable_type function{};
-  Trig trig = Trig::none;           // cmVAR: the variable's sine or cosine (`function`) instead
+  // cmVAR: the variable's sine or cosine is loaded instead; cmFUNC: the function is sin or cos.
+  Trig trig = Trig::none;
 };
 
 struct BatchProgram {
@@ -42,8 +45,7 @@ struct BatchProgram {
   std::size_t depth = 0;      // of the stack, in values per set
   std::size_t widest = 0;     // arguments of the widest function of any number of them
   // Per variable: both its sine and its cosine are taken (a unicycle's v*cos(theta),
-  // v*sin(theta)), computed together by one sincos() per set, which gives the doubles sin()
-  // and cos() give (glibc computes them with the same code) in about two thirds of the time.
+  // v*sin(theta)), computed together once per batch.
   std::vector<bool> sine_and_cosine;
   bool any_sine_and_cosine = false;
 };
@@ -102,6 +104,7 @@ std::optional<BatchProgram> translate(const mu::ParserByteCode& code, const doub
           continue;
         }
         if (token.Fun.argc > 3) return std::nullopt;
+        in.trig = trig_of(token);  // of what is not a variable: over the batch in place
         in.argc = token.Fun.argc;
         in.function = token.Fun.cb;
         pops = static_cast<std::size_t>(std::abs(token.Fun.argc));
@@ -118,6 +121,7 @@ std::optional<BatchProgram> translate(const mu::ParserByteCode& code, const doub
   if (top != results) return std::nullopt;
   std::vector<bool> sine(variable_count), cosine(variable_count);
   for (const Instruction& in : program.instructions) {
+    if (in.code != mu::cmVAR) continue;
     if (in.trig == Trig::sin) sine[in.variable] = true;
     if (in.trig == Trig::cos) cosine[in.variable] = true;
   }
@@ -239,12 +243,11 @@ void CompiledExpressions::evaluate_batch(std::size_t count, double* results) {
         if (in.trig == Trig::none) {
           std::copy_n(v, count, level(top++));
         } else if (!p.batch->sine_and_cosine[in.variable]) {
-          double* s = level(top++);
-          for (std::size_t j = 0; j < count; ++j) s[j] = in.function.call_fun<1>(v[j]);
+          (in.trig == Trig::sin ? trig::sin_many : trig::cos_many)(v, count, level(top++));
         } else {
           const std::size_t column = in.variable * batch_size;
           if (!p.trig_done[in.variable]) {
-            for (std::size_t j = 0; j < count; ++j) ::sincos(v[j], &p.sines[column + j], &p.cosines[column + j]);
+            trig::sin_cos_many(v, count, p.sines.data() + column, p.cosines.data() + column);
             p.trig_done[in.variable] = true;
           }
           std::copy_n((in.trig == Trig::sin ? p.sines : p.cosines).data() + column, count, level(top++));
@@ -287,6 +290,8 @@ void CompiledExpressions::evaluate_batch(std::size_t count, double* results) {
         if (in.argc == 0) {
           double* s = level(top++);
           for (std::size_t j = 0; j < count; ++j) s[j] = in.function.call_fun<0>();
+        } else if (in.trig != Trig::none) {
+          (in.trig == Trig::sin ? trig::sin_many : trig::cos_many)(b, count, b);
         } else if (in.argc == 1) {
           for (std::size_t j = 0; j < count; ++j) b[j] = in.function.call_fun<1>(b[j]);
         } else if (in.argc == 2) {
