@@ -22,7 +22,6 @@ add_library(ascari_core STATIC
   src/integration.cpp
   src/plugin_loader.cpp
   src/state_database.cpp
-  src/trig.cpp
   src/world_loader.cpp)
 target_include_directories(ascari_core PUBLIC src)
 target_link_libraries(ascari_core PUBLIC ascari_plugin_api PRIVATE yaml-cpp muparser::muparser ${CMAKE_DL_LIBS})

@@ -15,8 +15,8 @@ namespace ascari {
 
 namespace {
 
-// The parsers' sine and cosine: trig's, whose doubles do not depend on how many values are
-// taken together, so that the batch gives those of one by one (and translate() knows them).
+// The parsers' sine and cosine: ascari::trig's, whose doubles do not depend on how many values
+// are taken together, so that the batch gives those of one by one (and translate() knows them).
 double sin_of(double x) { return trig::sin(x); }
 double cos_of(double x) { return trig::cos(x); }
 
@@ -247,7 +247,8 @@ void CompiledExpressions::evaluate_batch(std::size_t count, double* results) {
         } else {
           const std::size_t column = in.variable * batch_size;
           if (!p.trig_done[in.variable]) {
-            trig::sin_cos_many(v, count, p.sines.data() + column, p.cosines.data() + column);
+            trig::sin_many(v, count, p.sines.data() + column);
+            trig::cos_many(v, count, p.cosines.data() + column);
             p.trig_done[in.variable] = true;
           }
           std::copy_n((in.trig == Trig::sin ? p.sines : p.cosines).data() + column, count, level(top++));

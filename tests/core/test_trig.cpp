@@ -44,22 +44,19 @@ TEST(Trig, SinesAndCosinesAreThoseOfTheCLibraryToAFewUlps) {
   }
 }
 
+
 // What makes a batch of agents end where each would alone: a value's sine does not depend
 // on how many are taken with it, nor on where it is among them.
 TEST(Trig, AValueGivesTheSameDoublesAloneAndAnywhereAmongOthers) {
   const std::vector<double> x = samples();
   for (std::size_t n = 1; n <= 13; ++n) {
     for (std::size_t first = 0; first + n <= 200; first += n) {
-      std::vector<double> s(n), c(n), s2(n), c2(n);
+      std::vector<double> s(n), c(n);
       trig::sin_many(&x[first], n, s.data());
       trig::cos_many(&x[first], n, c.data());
-      trig::sin_cos_many(&x[first], n, s2.data(), c2.data());
       for (std::size_t j = 0; j < n; ++j) {
-        const double alone_sin = trig::sin(x[first + j]), alone_cos = trig::cos(x[first + j]);
-        ASSERT_EQ(std::bit_cast<std::uint64_t>(s[j]), std::bit_cast<std::uint64_t>(alone_sin)) << x[first + j] << " of " << n;
-        ASSERT_EQ(std::bit_cast<std::uint64_t>(c[j]), std::bit_cast<std::uint64_t>(alone_cos)) << x[first + j] << " of " << n;
-        ASSERT_EQ(std::bit_cast<std::uint64_t>(s2[j]), std::bit_cast<std::uint64_t>(alone_sin)) << x[first + j] << " of " << n;
-        ASSERT_EQ(std::bit_cast<std::uint64_t>(c2[j]), std::bit_cast<std::uint64_t>(alone_cos)) << x[first + j] << " of " << n;
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(s[j]), std::bit_cast<std::uint64_t>(trig::sin(x[first + j]))) << x[first + j] << " of " << n;
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(c[j]), std::bit_cast<std::uint64_t>(trig::cos(x[first + j]))) << x[first + j] << " of " << n;
       }
     }
   }
