@@ -44,10 +44,6 @@ struct BatchProgram {
   std::vector<Instruction> instructions;
   std::size_t depth = 0;      // of the stack, in values per set
   std::size_t widest = 0;     // arguments of the widest function of any number of them
-  // Per variable: both its sine and its cosine are taken (a unicycle's v*cos(theta),
-  // v*sin(theta)), computed together once per batch.
-  std::vector<bool> sine_and_cosine;
-  bool any_sine_and_cosine = false;
 };
 
 // muparser's bytecode as evaluate_batch() can run it, or nothing when it holds an instruction
@@ -119,15 +115,6 @@ std::optional<BatchProgram> translate(const mu::ParserByteCode& code, const doub
     program.instructions.push_back(in);
   }
   if (top != results) return std::nullopt;
-  std::vector<bool> sine(variable_count), cosine(variable_count);
-  for (const Instruction& in : program.instructions) {
-    if (in.code != mu::cmVAR) continue;
-    if (in.trig == Trig::sin) sine[in.variable] = true;
-    if (in.trig == Trig::cos) cosine[in.variable] = true;
-  }
-  program.sine_and_cosine.assign(variable_count, false);
-  for (std::size_t k = 0; k < variable_count; ++k) program.sine_and_cosine[k] = sine[k] && cosine[k];
-  program.any_sine_and_cosine = std::find(program.sine_and_cosine.begin(), program.sine_and_cosine.end(), true) != program.sine_and_cosine.end();
   return program;
 }
 
@@ -143,9 +130,6 @@ struct CompiledExpressions::Parser {
   std::optional<BatchProgram> batch;
   std::vector<double> stack;      // batch_size values per level
   std::vector<double> arguments;  // of one call of a function of any number of them
-  // Per variable with sine_and_cosine, batch_size of each, once per batch.
-  std::vector<double> sines, cosines;
-  std::vector<bool> trig_done;
 };
 
 namespace {
@@ -202,11 +186,6 @@ CompiledExpressions::CompiledExpressions(const std::vector<std::string>& express
   if (parser_->batch) {
     parser_->stack.assign(parser_->batch->depth * batch_size, 0.0);
     parser_->arguments.assign(parser_->batch->widest, 0.0);
-    if (parser_->batch->any_sine_and_cosine) {
-      parser_->sines.assign(variables_.size() * batch_size, 0.0);
-      parser_->cosines.assign(variables_.size() * batch_size, 0.0);
-      parser_->trig_done.assign(variables_.size(), false);
-    }
   }
 }
 
@@ -232,7 +211,6 @@ void CompiledExpressions::evaluate_batch(std::size_t count, double* results) {
   // library's: CompiledExpressions.BatchGivesTheSameDoublesAsOneByOne would tell.
   std::size_t top = 0;
   auto level = [&](std::size_t k) { return p.stack.data() + k * batch_size; };
-  if (p.batch->any_sine_and_cosine) p.trig_done.assign(p.trig_done.size(), false);
   for (const Instruction& in : p.batch->instructions) {
     const double* v = columns_.data() + in.variable * batch_size;
     double* a = top >= 2 ? level(top - 2) : nullptr;  // the operands of a binary operation
@@ -242,16 +220,8 @@ void CompiledExpressions::evaluate_batch(std::size_t count, double* results) {
       case mu::cmVAR:
         if (in.trig == Trig::none) {
           std::copy_n(v, count, level(top++));
-        } else if (!p.batch->sine_and_cosine[in.variable]) {
-          (in.trig == Trig::sin ? trig::sin_many : trig::cos_many)(v, count, level(top++));
         } else {
-          const std::size_t column = in.variable * batch_size;
-          if (!p.trig_done[in.variable]) {
-            trig::sin_many(v, count, p.sines.data() + column);
-            trig::cos_many(v, count, p.cosines.data() + column);
-            p.trig_done[in.variable] = true;
-          }
-          std::copy_n((in.trig == Trig::sin ? p.sines : p.cosines).data() + column, count, level(top++));
+          (in.trig == Trig::sin ? trig::sin_many : trig::cos_many)(v, count, level(top++));
         }
         break;
       case mu::cmVARMUL: {
