@@ -90,17 +90,14 @@ std::optional<BatchProgram> translate(const mu::ParserByteCode& code, const doub
         pops = 2;
         break;
       case mu::cmFUNC:
-        if (const Trig trig = trig_of(token); trig != Trig::none && !program.instructions.empty() &&
-                                               program.instructions.back().code == mu::cmVAR &&
-                                               program.instructions.back().trig == Trig::none) {
+        in.trig = trig_of(token);
+        if (in.trig != Trig::none && !program.instructions.empty() && program.instructions.back().code == mu::cmVAR &&
+            program.instructions.back().trig == Trig::none) {
           // sin(variable) or cos(variable): the load of the variable becomes it (pops one, pushes one).
-          Instruction& load = program.instructions.back();
-          load.trig = trig;
-          load.function = token.Fun.cb;
+          program.instructions.back().trig = in.trig;
           continue;
         }
         if (token.Fun.argc > 3) return std::nullopt;
-        in.trig = trig_of(token);  // of what is not a variable: over the batch in place
         in.argc = token.Fun.argc;
         in.function = token.Fun.cb;
         pops = static_cast<std::size_t>(std::abs(token.Fun.argc));
