@@ -58,7 +58,9 @@ std::string first_difference(const std::string& a, const std::string& b) {
   for (int line = 1;; ++line) {
     const bool more_a = static_cast<bool>(std::getline(in_a, line_a)), more_b = static_cast<bool>(std::getline(in_b, line_b));
     if (!more_a && !more_b) return "";
-    if (more_a != more_b || line_a != line_b) return "line " + std::to_string(line) + ": '" + line_a + "' against '" + line_b + "'";
+    if (more_a != more_b || line_a != line_b)
+      return "line " + std::to_string(line) + ": " + (more_a ? "'" + line_a + "'" : "the end") + " against " +
+             (more_b ? "'" + line_b + "'" : "the end");
   }
 }
 
