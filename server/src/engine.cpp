@@ -122,11 +122,12 @@ void Engine::integrate(unsigned worker, std::size_t begin, std::size_t end, doub
 }
 
 template <class Pass>
-void Engine::for_all_agents(const Pass& pass) {
+void Engine::for_all_agents(const Pass& pass, const std::function<void()>* beside) {
   if (pool_.size() == 1) {
     pass(0, 0, database_.size());
+    if (beside) (*beside)();
   } else {
-    pool_.run(database_.size(), pass);
+    pool_.run(database_.size(), pass, beside);
   }
 }
 
@@ -134,18 +135,23 @@ void Engine::step() {
   const std::uint64_t k = database_.step();
   const double t = database_.time();
   const bool control_due = k % world_->control_every == 0;
+  const bool local_pass = !remote_ || !remote_->active();
   router_.clear_events();
-  if (control_due) router_.deliver(mailboxes_, k, t);
+  // In one pass with the control laws, the deliveries are counted beside them.
+  if (control_due) router_.deliver(mailboxes_, k, t, local_pass ? MessageRouter::Counting::later : MessageRouter::Counting::now);
   if (control_due && !world_plugins_.empty()) update_world();
   // Real agents' reports and messages in, and what was just delivered to them out.
   if (real_) real_->exchange(database_, mailboxes_, topics_, control_due);
-  if (!remote_ || !remote_->active()) {
+  if (local_pass) {
     if (remote_ && (k & 255) == 0) remote_->poll();
     // Agents are independent within a step: control and integrate each in one pass.
-    for_all_agents([&](unsigned worker, std::size_t begin, std::size_t end) {
-      if (control_due) control(begin, end, t, k);
-      integrate(worker, begin, end, t);
-    });
+    const std::function<void()> count = [&] { router_.count_deliveries(); };
+    for_all_agents(
+        [&](unsigned worker, std::size_t begin, std::size_t end) {
+          if (control_due) control(begin, end, t, k);
+          integrate(worker, begin, end, t);
+        },
+        control_due ? &count : nullptr);
   } else if (control_due) {
     // Agent processes compute while the local control laws run.
     remote_->send_states(database_, mailboxes_, topics_);

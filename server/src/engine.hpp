@@ -80,8 +80,10 @@ private:
   void prefetch_control(std::size_t i, std::size_t end, double t) const;
   void update_world();  // before the control laws, at a control step
   void integrate(unsigned worker, std::size_t begin, std::size_t end, double t);
+  // The pass over every agent, on the pool's threads; `beside`, a job independent of it, on
+  // another thread (after the pass, with one thread).
   template <class Pass>
-  void for_all_agents(const Pass& pass);
+  void for_all_agents(const Pass& pass, const std::function<void()>* beside = nullptr);
 
   const WorldConfig* world_;
   StateDatabase database_;

@@ -221,6 +221,7 @@ Reception MessageRouter::reception(AgentId sender, AgentId receiver, double rssi
 
 void MessageRouter::route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step,
                           double sent_at, const WorkerPool::Spread& spread) {
+  count_deliveries();
   if (!prepare_route(mailboxes, database, sent_step, sent_at, spread)) return;
   if (concurrent_) {
     spread(sending_.size(), [this](unsigned worker, std::size_t begin, std::size_t end) { evaluate(worker, begin, end); });
@@ -457,23 +458,45 @@ void MessageRouter::publish(Outbox& outbox, AgentId sender, std::uint64_t sent_s
 // thousands of agents the misses overlap instead of following one another.
 constexpr std::size_t deliver_ahead = 8;
 
-void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step, double time) {
+void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step, double time, Counting counting) {
+  count_deliveries();
   for (std::size_t k = 0; k < receivers_.size(); ++k) {
     if (k + deliver_ahead < receivers_.size()) __builtin_prefetch(&mailboxes[receivers_[k + deliver_ahead]], 1);
     mailboxes[receivers_[k]].inbox = {};
   }
   receivers_.clear();
   schedule_.take_due(step, due_);
+  filling_ ^= 1;
+  inboxes_[filling_].clear();
+  if (due_.empty()) return;
+  first_due_.assign(mailboxes.size() + 1, 0);
+  receiver_of_.resize(due_.size());
+  message_of_.resize(due_.size());
+  for (std::size_t k = 0; k < due_.size(); ++k) {
+    receiver_of_[k] = due_[k].receiver;
+    message_of_[k] = due_[k].message.get();
+    ++first_due_[receiver_of_[k] + 1];
+  }
+  fill_inboxes(mailboxes, time);
+  delivered_step_ = step;
+  uncounted_ = true;
+  if (counting == Counting::now) count_deliveries();
+}
+
+void MessageRouter::count_deliveries() {
+  if (!uncounted_) return;
+  uncounted_ = false;
+  const std::uint64_t step = delivered_step_;
   // Counted per run of equal delays (most messages due at a step were sent together): one
   // look-up in the map per run instead of one per message.
   std::uint64_t delay = 0, same_delay = 0;
   for (std::size_t k = 0; k < due_.size(); ++k) {
     if (k + deliver_ahead < due_.size()) {
-      __builtin_prefetch(&stats_.agents[due_[k + deliver_ahead].receiver], 1);
-      __builtin_prefetch(due_[k + deliver_ahead].message.get());
+      __builtin_prefetch(&stats_.agents[receiver_of_[k + deliver_ahead]], 1);
+      __builtin_prefetch(message_of_[k + deliver_ahead]);
     }
-    const Pending& p = due_[k];
-    const SharedMessage& m = *p.message;
+    const AgentId receiver = receiver_of_[k];
+    const SharedMessage& m = *message_of_[k];
     if (m.sender >= views_.size()) {
       ++stats_.world_delivered;
       continue;
@@ -482,8 +505,8 @@ void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step,
     ++stats_.delivered;
     stats_.bytes_delivered += m.bytes.size();
     stats_.agents[m.sender].delivered += 1;
-    stats_.agents[p.receiver].received += 1;
-    stats_.agents[p.receiver].bytes_received += m.bytes.size();
+    stats_.agents[receiver].received += 1;
+    stats_.agents[receiver].bytes_received += m.bytes.size();
     if (step - m.sent_step != delay && same_delay > 0) {
       stats_.delay_steps[delay] += same_delay;
       same_delay = 0;
@@ -491,41 +514,39 @@ void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step,
     delay = step - m.sent_step;
     ++same_delay;
     if (keep_events_)
-      events_.push_back({MessageEvent::Kind::delivered, p.id, m.sender, p.receiver, topic_name(m.topic), type_name(m.type_hash),
-                         m.bytes.size(), m.sent_step, step, -1, {}, p.reception});
+      events_.push_back({MessageEvent::Kind::delivered, due_[k].id, m.sender, receiver, topic_name(m.topic), type_name(m.type_hash),
+                         m.bytes.size(), m.sent_step, step, -1, {}, due_[k].reception});
   }
   if (same_delay > 0) stats_.delay_steps[delay] += same_delay;
-  filling_ ^= 1;
-  MessageList& list = inboxes_[filling_];
-  list.clear();
-  if (due_.empty()) return;
+}
+
+void MessageRouter::fill_inboxes(std::vector<Mailbox>& mailboxes, double time) {
   // Laid out receiver after receiver (a counting sort, stable: each receiver's messages keep
   // their order), so that the control pass reads them in the order it visits the agents.
-  const std::size_t n = mailboxes.size();
-  first_due_.assign(n + 1, 0);
-  for (const Pending& p : due_) ++first_due_[p.receiver + 1];
-  for (std::size_t a = 0; a < n; ++a) first_due_[a + 1] += first_due_[a];
+  // The running sum in a local: the stores to the counts could alias it.
+  std::uint32_t before = 0;
+  for (std::size_t a = 1; a <= mailboxes.size(); ++a) first_due_[a] = before += first_due_[a];
   order_.resize(due_.size());
-  for (std::uint32_t k = 0; k < due_.size(); ++k) order_[first_due_[due_[k].receiver]++] = k;
-  for (std::size_t j = 0; j < order_.size(); ++j) {
-    if (j + deliver_ahead < order_.size()) {
-      const Pending& ahead = due_[order_[j + deliver_ahead]];
-      __builtin_prefetch(&agents_->name(ahead.message->sender));  // short names are in the string itself
-      __builtin_prefetch(&mailboxes[ahead.receiver], 1);  // for the loop below, which writes the mailboxes in this order
-    }
-    Pending& p = due_[order_[j]];
-    const IncomingMessage view = incoming(*p.message, time, *agents_, p.reception);
-    list.add(view, std::move(p.message));
-  }
+  for (std::uint32_t k = 0; k < due_.size(); ++k) order_[first_due_[receiver_of_[k]]++] = k;
+  MessageList& list = inboxes_[filling_];
+  // Room for all first: the mailboxes are handed slices of the list as it fills.
+  list.reserve(order_.size());
   const std::span<const IncomingMessage> messages = list.messages();
   const std::span<const MessageOwner> owners = list.owners();
-  for (std::size_t begin = 0; begin < order_.size();) {
-    const AgentId r = due_[order_[begin]].receiver;
-    std::size_t end = begin + 1;
-    while (end < order_.size() && due_[order_[end]].receiver == r) ++end;
-    mailboxes[r].inbox = {messages.subspan(begin, end - begin), owners.subspan(begin, end - begin)};
-    receivers_.push_back(r);
-    begin = end;
+  std::size_t first = 0;  // the current receiver's first message
+  for (std::size_t j = 0; j < order_.size(); ++j) {
+    if (j + deliver_ahead < order_.size()) {
+      const std::uint32_t ahead = order_[j + deliver_ahead];
+      __builtin_prefetch(&agents_->name(message_of_[ahead]->sender));  // short names are in the string itself
+      __builtin_prefetch(&mailboxes[receiver_of_[ahead]], 1);  // written below once its messages are all in the list
+    }
+    const std::uint32_t k = order_[j];
+    const AgentId receiver = receiver_of_[k];
+    list.add(incoming(*message_of_[k], time, *agents_, due_[k].reception), std::move(due_[k].message));
+    if (j + 1 < order_.size() && receiver_of_[order_[j + 1]] == receiver) continue;
+    mailboxes[receiver].inbox = {messages.subspan(first, j + 1 - first), owners.subspan(first, j + 1 - first)};
+    receivers_.push_back(receiver);
+    first = j + 1;
   }
 }
 

@@ -101,8 +101,13 @@ public:
   // A world plugin's messages of step k (sender N + its index): to every agent, or those
   // named, readable at the next control step, past the channel chain.
   void publish(Outbox& outbox, AgentId sender, std::uint64_t sent_step, double sent_at);
-  // Before the control laws of step k: fill the inboxes with what is due.
-  void deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step, double time);
+  // Before the control laws of step k: fill the inboxes with what is due, and count the
+  // deliveries in the statistics (and events). With Counting::later, count_deliveries()
+  // counts them: it reads only what deliver() kept, so it may run beside the control laws;
+  // the next route() or deliver() runs it if nobody did.
+  enum class Counting { now, later };
+  void deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step, double time, Counting counting = Counting::now);
+  void count_deliveries();
 
   const MessageStats& stats() const { return stats_; }
   // When kept: the events since clear_events() (a step's deliveries, then what it sent and
@@ -206,6 +211,7 @@ private:
   void evaluate(unsigned worker, std::size_t begin, std::size_t end);
   void commit_route(std::vector<Mailbox>& mailboxes);
   void update_filters(Chain& chain, const StateDatabase& database, const WorkerPool::Spread& spread);
+  void fill_inboxes(std::vector<Mailbox>& mailboxes, double time);
   // The stages' verdicts on one message, into `e` and `candidates`; throws what a stage threw,
   // with the stage in `stage`.
   void evaluate_one(Evaluation& e, std::vector<Candidate>& candidates, std::size_t& stage);
@@ -253,6 +259,12 @@ private:
   std::vector<Pending> due_;
   std::vector<std::uint32_t> first_due_;  // per agent + 1: where its messages start in due order
   std::vector<std::uint32_t> order_;      // indices into due_, receiver after receiver
+  // Per delivery in due_: its receiver and message, packed, which count_deliveries() reads
+  // while the control laws run; the messages are the inboxes'.
+  std::vector<AgentId> receiver_of_;
+  std::vector<const SharedMessage*> message_of_;
+  std::uint64_t delivered_step_ = 0;
+  bool uncounted_ = false;  // the last deliver()'s deliveries are not in stats_ yet
   std::vector<AgentId> receivers_;        // whose inbox the last delivery set
   // What each worker writes while evaluating, a cache line of its own: workers writing
   // next to each other would slow each other down.

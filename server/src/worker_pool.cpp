@@ -38,6 +38,13 @@ WorkerPool::~WorkerPool() {
 }
 
 void WorkerPool::take_chunks(unsigned worker) {
+  if (worker == 1 && beside_) {
+    try {
+      (*beside_)();
+    } catch (...) {
+      failures_[worker] = {count_, std::current_exception()};  // after every chunk's
+    }
+  }
   if (!chunked_) {
     try {
       (*task_)(worker, worker, worker + 1);
@@ -53,7 +60,7 @@ void WorkerPool::take_chunks(unsigned worker) {
       (*task_)(worker, begin, std::min(count_, begin + chunk_));
     } catch (...) {
       // Chunks are taken in ascending order: a worker's first failure is its lowest.
-      if (!failures_[worker].error) failures_[worker] = {begin, std::current_exception()};
+      if (!failures_[worker].error || failures_[worker].begin == count_) failures_[worker] = {begin, std::current_exception()};
     }
   }
 }
@@ -93,7 +100,15 @@ void WorkerPool::rethrow_lowest() {
   if (lowest) std::rethrow_exception(lowest->error);
 }
 
-void WorkerPool::run(std::size_t count, const Task& task) { start(task, count, true); }
+void WorkerPool::run(std::size_t count, const Task& task, const std::function<void()>* beside) {
+  beside_ = beside;
+  struct Forget {
+    const std::function<void()>*& beside;
+    ~Forget() { beside = nullptr; }
+  } forget{beside_};
+  start(task, count, true);
+  if (beside && threads_.empty()) (*beside)();
+}
 
 void WorkerPool::Spread::operator()(std::size_t count, const Task& task) const {
   if (count == 0) return;

@@ -26,8 +26,10 @@ public:
   unsigned size() const { return static_cast<unsigned>(threads_.size()) + 1; }
   // Runs task over [0, count) in chunks and returns when every chunk is done; the calling
   // thread is worker 0. Rethrows the exception of the lowest chunk that threw, so that the
-  // error reported does not depend on the thread count.
-  void run(std::size_t count, const Task& task);
+  // error reported does not depend on the thread count. With `beside`, a job independent of
+  // the task: another thread runs it before it takes chunks (with one thread, it runs after
+  // them), and its exception comes after every chunk's.
+  void run(std::size_t count, const Task& task, const std::function<void()>* beside = nullptr);
   // What a job run by run_beside() may spread over every thread: task over [0, count) in
   // chunks, returning when all are done (worker 0 is the job's own thread; the others join as
   // they become free). Rethrows the exception of the lowest chunk that threw, so that the error
@@ -81,6 +83,7 @@ private:
   std::vector<std::thread> threads_;
   std::vector<Failure> failures_;  // per worker: its lowest chunk that threw
   const Task* task_ = nullptr;
+  const std::function<void()>* beside_ = nullptr;  // run()'s, taken by worker 1
   std::size_t count_ = 0, chunk_ = 0;
   bool chunked_ = true;  // false: each worker runs the task once, on its own index
   std::atomic<std::size_t> next_{0};  // the first agent of the next chunk to take

@@ -371,6 +371,57 @@ TEST(Messaging, AReceiverLearnsTheOffsetHeadingAndRssiTheSameInThreadsAndProcess
   }
 }
 
+// deliver() may leave its deliveries to count_deliveries() (the engine counts them beside the
+// control laws); if nobody counts them, the next route() does. The statistics are the same
+// whichever way, and nothing is counted twice.
+TEST(Messaging, DeliveriesCountedLaterOrByTheNextRouteCountTheSame) {
+  const WorldConfig world = parse_world(reception_world(), "reception.yaml", {});
+  PluginLoader plugins({ASCARI_TEST_PLUGIN_DIR, ASCARI_PLUGIN_DIR});
+  enum class Way { now, later, by_the_next_route };
+  const auto counts = [&](Way way) {
+    StateDatabase database(world);
+    const AgentDirectory directory(world.sender_names);
+    TopicDirectory topics;
+    MessageRouter router(world, database, directory, topics, ChannelChains(world, plugins));
+    std::vector<Mailbox> mailboxes(database.size());
+    std::vector<std::unique_ptr<MailboxPort>> ports;
+    std::vector<std::unique_ptr<Endpoint>> endpoints;
+    std::vector<std::unique_ptr<Transceiver<Ping>>> pings;
+    for (std::uint32_t i = 0; i < database.size(); ++i) {
+      ports.push_back(std::make_unique<MailboxPort>(directory, topics, i, mailboxes[i]));
+      endpoints.push_back(std::make_unique<Endpoint>(*ports[i]));
+      pings.push_back(std::make_unique<Transceiver<Ping>>(*endpoints[i], "ping"));
+    }
+    std::vector<std::string> lines;
+    for (std::uint64_t k = 0; k < 3; ++k) {
+      if (k > 0) {
+        router.deliver(mailboxes, k, 0.01 * k, way == Way::now ? MessageRouter::Counting::now : MessageRouter::Counting::later);
+        if (way == Way::later) router.count_deliveries();
+        for (auto& port : ports) port->accept();
+      }
+      if (k < 2) pings[0]->send(Ping{7});
+      database.set_clock(k + 1, 0.01 * (k + 1));
+      router.route(mailboxes, database, k, 0.01 * k);
+      const MessageStats& s = router.stats();
+      const auto line = [](std::initializer_list<std::uint64_t> values) {
+        std::string text;
+        for (std::uint64_t v : values) text += std::to_string(v) + " ";
+        return text;
+      };
+      lines.push_back("after step " + std::to_string(k) + ": delivered, in flight, bytes " +
+                      line({s.delivered, s.in_flight, s.bytes_delivered}));
+      for (const AgentMessageStats& a : s.agents) lines.push_back("agent: delivered, received, bytes " + line({a.delivered, a.received, a.bytes_received}));
+      for (const auto& [steps, count] : s.delay_steps) lines.push_back("delay " + line({steps, count}));
+    }
+    return lines;
+  };
+  const std::vector<std::string> now = counts(Way::now);
+  // a's two broadcasts reach c, p and u (as in the test above), each one step later.
+  EXPECT_NE(std::find(now.begin(), now.end(), "delay 1 6 "), now.end());
+  EXPECT_EQ(counts(Way::later), now);
+  EXPECT_EQ(counts(Way::by_the_next_route), now);
+}
+
 // The positions are those after the sending step's integration (the paper's Figure 3:
 // integrate, update the filter, forward): a moves 1 m/s, so a message it sent at step k is
 // measured with a at x = 3 + 0.01 (k + 1). The same, value for value, when the receivers run

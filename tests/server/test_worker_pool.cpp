@@ -1,10 +1,13 @@
-// The worker pool: every agent in exactly one chunk, the lowest failing agent's exception, and
-// two jobs side by side on two threads (one after the other on one), the first spreading work.
+// The worker pool: every agent in exactly one chunk, the lowest failing agent's exception, a
+// job beside the chunks, and two jobs side by side on two threads (one after the other on
+// one), the first spreading work.
 #include "worker_pool.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -38,6 +41,62 @@ TEST(WorkerPool, TheLowestFailingAgentsExceptionIsRethrown) {
       FAIL();
     } catch (const std::runtime_error& e) {
       EXPECT_STREQ(e.what(), "agent 300") << threads << " threads";
+    }
+  }
+}
+
+// The job beside a run's chunks: once, on a thread of its own when there are two or more (the
+// engine counts the deliveries there while the control laws run), after the chunks on one.
+TEST(WorkerPool, ABesideJobRunsOnceBesideTheChunks) {
+  for (unsigned threads : {1u, 2u, 3u}) {
+    WorkerPool pool(threads);
+    std::vector<int> seen(1000, 0);
+    int beside_runs = 0;
+    std::thread::id beside_thread;
+    std::size_t done_before_beside = 0;
+    const std::function<void()> beside = [&] {
+      ++beside_runs;
+      beside_thread = std::this_thread::get_id();
+      if (threads == 1) done_before_beside = static_cast<std::size_t>(std::count(seen.begin(), seen.end(), 1));
+    };
+    pool.run(
+        seen.size(),
+        [&](unsigned, std::size_t begin, std::size_t end) {
+          for (std::size_t i = begin; i < end; ++i) ++seen[i];
+        },
+        &beside);
+    EXPECT_EQ(seen, std::vector<int>(seen.size(), 1)) << threads << " threads";
+    EXPECT_EQ(beside_runs, 1) << threads << " threads";
+    if (threads == 1) {
+      EXPECT_EQ(beside_thread, std::this_thread::get_id());
+      EXPECT_EQ(done_before_beside, seen.size()) << "on one thread, after the chunks";
+    } else {
+      EXPECT_NE(beside_thread, std::this_thread::get_id()) << threads << " threads";
+    }
+    // Not kept for the next run.
+    pool.run(seen.size(), [](unsigned, std::size_t, std::size_t) {});
+    EXPECT_EQ(beside_runs, 1) << threads << " threads";
+  }
+}
+
+// A chunk's exception comes first, whatever the threads; the beside job's when no chunk threw.
+TEST(WorkerPool, AChunksExceptionComesBeforeTheBesideJobs) {
+  const std::function<void()> beside = [] { throw std::runtime_error("beside"); };
+  for (unsigned threads : {1u, 2u, 3u}) {
+    WorkerPool pool(threads);
+    for (const bool chunks_fail : {true, false}) {
+      try {
+        pool.run(
+            1000,
+            [&](unsigned, std::size_t begin, std::size_t end) {
+              for (std::size_t i = begin; i < end; ++i)
+                if (chunks_fail && i >= 300 && i % 100 == 0) throw std::runtime_error("agent " + std::to_string(i));
+            },
+            &beside);
+        FAIL();
+      } catch (const std::runtime_error& e) {
+        EXPECT_STREQ(e.what(), chunks_fail ? "agent 300" : "beside") << threads << " threads";
+      }
     }
   }
 }
