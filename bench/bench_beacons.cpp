@@ -21,8 +21,8 @@
 //            part alone: the same minus the step time of the world with silent beacons
 // Usage: bench_beacons [SECONDS per measurement, default 2] [RUNS, default 1] [PARTS, default
 //        rtf,startup,cost; for profiling, spreadT, syncT and silentT are only the offsets-spread,
-//        the all-in-one-step or the silent case of rtf on T = 1 or 2 threads, losT only the
-//        [range, line_of_sight, radio] case of los on T threads, cost:N only
+//        the all-in-one-step or the silent case of rtf on T = 1 or 2 threads, 10hzT the 10 Hz
+//        case on T threads, losT only the [range, line_of_sight, radio] case of los on T threads, cost:N only
 //        [range] and chain:N only [range, drop, delay] at N = 300, 1000, 3000 or 10000]
 // Each run first prints what a cache miss costs then (a chain of loads through 8 MiB), and each
 // real-time figure the share of CPU time the hypervisor took: on a shared virtual machine both
@@ -212,14 +212,17 @@ void startup(Figures& f) {
 
 // Control laws at the beacons' own rate, 10 Hz (CONTROL_PERIOD 0.1, TIME_STEP 0.01): the
 // dynamics are integrated at every step, the control laws and the messages run every tenth.
-void real_time_10hz(Figures& f, double seconds) {
+// only_threads: just that thread count (for profiling).
+void real_time_10hz(Figures& f, double seconds, unsigned only_threads = 0) {
   const std::string text = beacon_world(10000, 1000, none, range_only, 0.1);
   for (unsigned threads : {1u, 2u}) {
+    if (only_threads != 0 && threads != only_threads) continue;
     const Rate r = measure(text, threads, seconds);
     const std::string name = fmt::format("10000 beacons, control at 10 Hz, {} thread{}", threads, threads == 1 ? "" : "s");
     f.add(name + ": real-time factor (target >= 10x)", r.rtf, "{:.2f}x");
     f.add(name + ": deliveries/s", r.deliveries_per_s / 1e6, "{:.3f} M/s");
     f.add(name + ": time per step", r.us_per_step, "{:.0f} us");
+    f.add(name + ": CPU time stolen by the hypervisor", r.stolen_percent, "{:.0f}%");
   }
 }
 
@@ -330,6 +333,7 @@ int main(int argc, char** argv) {
     table.emplace_back(fmt::format("sync{}", threads), [&, threads] { real_time(f, seconds, &none, threads); });
     table.emplace_back(fmt::format("silent{}", threads), [&, threads] { real_time(f, seconds, &silent, threads); });
     table.emplace_back(fmt::format("los{}", threads), [&, threads] { line_of_sight_radio(f, seconds, threads); });
+    table.emplace_back(fmt::format("10hz{}", threads), [&, threads] { real_time_10hz(f, seconds, threads); });
   }
   for (std::size_t n : {300, 1000, 3000, 10000}) {
     table.emplace_back(fmt::format("cost:{}", n), [&, n] { cost(f, seconds, n, false); });

@@ -164,7 +164,8 @@ void Engine::step() {
   }
   database_.set_clock(k + 1, static_cast<double>(k + 1) * world_->time_step);
   if (!control_due) {
-    ground_truth_.update(database_);
+    // Nothing to route: the ground truth has every thread.
+    pool_.run_beside([&](const WorkerPool::Spread& spread) { ground_truth_.update(database_, spread); }, [] {});
     return;
   }
   for (auto& w : world_plugins_)

@@ -31,15 +31,15 @@ GroundTruth::GroundTruth(const StateDatabase& database, std::optional<double> co
   }
 }
 
-void GroundTruth::assign_strips(const StateDatabase& database) {
+void GroundTruth::assign_strips(const StateDatabase& database, std::size_t begin, std::size_t end) {
   const std::span<const double> states = database.all_states();
   const double per_metre = 1 / strip_width_;
   // The entries are in the order of the strips, the states in the agents': each agent's
   // position is asked for some entries ahead, so that with thousands of agents the misses
   // overlap.
   constexpr std::size_t ahead = 8;
-  for (std::size_t k = 0; k < entries_.size(); ++k) {
-    if (k + ahead < entries_.size()) __builtin_prefetch(&states[entries_[k + ahead].x_at]);
+  for (std::size_t k = begin; k < end; ++k) {
+    if (k + ahead < end) __builtin_prefetch(&states[entries_[k + ahead].x_at]);
     Entry& e = entries_[k];
     e.x = states[e.x_at];
     e.y = states[e.y_at];
@@ -49,7 +49,7 @@ void GroundTruth::assign_strips(const StateDatabase& database) {
 }
 
 template <class Visit>
-void GroundTruth::for_each_close_pair(double distance, Visit&& visit) const {
+void GroundTruth::for_each_close_pair(double distance, std::size_t first, std::size_t last, Visit&& visit) const {
   const double limit = distance * distance;
   const std::size_t n = entries_.size();
   const auto group_end = [&](std::size_t begin) {
@@ -57,10 +57,12 @@ void GroundTruth::for_each_close_pair(double distance, Visit&& visit) const {
     while (end < n && entries_[end].strip == entries_[begin].strip) ++end;
     return end;
   };
-  std::size_t end = 0, next = 0, next_end = 0;  // this strip's end; the next strip's first candidate and end
-  for (std::size_t k = 0; k < n && entries_[k].strip != no_position; ++k) {
+  // This strip's end; the next strip's first candidate and end. From `first`, which may be
+  // inside a strip, as if a strip began there: the rest of it is all that a pair may reach.
+  std::size_t end = first, next = first, next_end = first;
+  for (std::size_t k = first; k < last && entries_[k].strip != no_position; ++k) {
     const Entry& a = entries_[k];
-    if (k == end) {  // a strip begins: find the next one, if it is the neighbour
+    if (k == end) {  // a strip begins (or the block): find the next one, if it is the neighbour
       end = group_end(k);
       next = end;
       next_end = end < n && entries_[end].strip == a.strip + 1 ? group_end(end) : end;
@@ -76,7 +78,24 @@ void GroundTruth::for_each_close_pair(double distance, Visit&& visit) const {
   }
 }
 
-void GroundTruth::update(const StateDatabase& database) {
+void GroundTruth::scan(Block& block, double search, double contact, std::size_t begin, std::size_t end) const {
+  block.best2 = stats_.min_distance * stats_.min_distance;
+  block.contacts.clear();
+  const Entry* const first = entries_.data();
+  for_each_close_pair(search, begin, end, [&](const Entry& a, const Entry& b, double d2) {
+    if (d2 < block.best2) {
+      block.best2 = d2;
+      block.closest[0] = static_cast<std::size_t>(&a - first);
+      block.closest[1] = static_cast<std::size_t>(&b - first);
+    }
+    if (d2 < contact * contact) {
+      const std::uint32_t i = tracked_[a.agent], j = tracked_[b.agent];
+      block.contacts.emplace_back(std::min(i, j), std::max(i, j));
+    }
+  });
+}
+
+void GroundTruth::update(const StateDatabase& database, const WorkerPool::Spread& spread) {
   if (entries_.size() < 2) return;
   const double contact = stats_.collision_distance.value_or(0);
   double search = std::max(contact, stats_.min_distance);
@@ -97,33 +116,37 @@ void GroundTruth::update(const StateDatabase& database) {
   // order from step to step nearly, and an insertion sort restores it in about one pass.
   const bool restrip = strip_width_ == 0 || search < strip_width_ / 2;
   if (restrip) strip_width_ = std::max(search, narrowest_strip);
-  assign_strips(database);
+  const std::size_t n = entries_.size();
+  spread(n, [&](unsigned, std::size_t begin, std::size_t end) { assign_strips(database, begin, end); });
   if (restrip) {
     std::sort(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& b) { return before(a, b); });
   } else {
-    for (std::size_t k = 1; k < entries_.size(); ++k)
+    for (std::size_t k = 1; k < n; ++k)
       for (std::size_t j = k; j > 0 && before(entries_[j], entries_[j - 1]); --j) std::swap(entries_[j], entries_[j - 1]);
   }
 
+  // In blocks of entries, in a fixed number whatever the threads, then taken in order: the
+  // closest pair is the first closest one a one-thread scan meets.
+  constexpr std::size_t blocks = 32;
+  blocks_.resize(blocks);
+  spread(blocks, [&](unsigned, std::size_t begin, std::size_t end) {
+    for (std::size_t b = begin; b < end; ++b) scan(blocks_[b], search, contact, n * b / blocks, n * (b + 1) / blocks);
+  });
   double best2 = stats_.min_distance * stats_.min_distance;
-  const Entry* closest[2] = {nullptr, nullptr};
+  const Block* closest = nullptr;
   contacts_before_.swap(contacts_);
   contacts_.clear();
-  for_each_close_pair(search, [&](const Entry& a, const Entry& b, double d2) {
-    if (d2 < best2) {
-      best2 = d2;
-      closest[0] = &a;
-      closest[1] = &b;
+  for (const Block& b : blocks_) {
+    if (b.best2 < best2) {
+      best2 = b.best2;
+      closest = &b;
     }
-    if (d2 < contact * contact) {
-      const std::uint32_t i = tracked_[a.agent], j = tracked_[b.agent];
-      contacts_.emplace_back(std::min(i, j), std::max(i, j));
-    }
-  });
-  if (closest[0]) {
+    contacts_.insert(contacts_.end(), b.contacts.begin(), b.contacts.end());
+  }
+  if (closest) {
     stats_.min_distance = std::sqrt(best2);
     stats_.min_distance_time = database.time();
-    const std::uint32_t i = tracked_[closest[0]->agent], j = tracked_[closest[1]->agent];
+    const std::uint32_t i = tracked_[entries_[closest->closest[0]].agent], j = tracked_[entries_[closest->closest[1]].agent];
     stats_.min_distance_pair[0] = database.agent(std::min(i, j)).name;
     stats_.min_distance_pair[1] = database.agent(std::max(i, j)).name;
   }

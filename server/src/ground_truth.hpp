@@ -6,6 +6,7 @@
 #pragma once
 
 #include "state_database.hpp"
+#include "worker_pool.hpp"
 
 #include <cstdint>
 #include <limits>
@@ -28,8 +29,9 @@ struct GroundTruthStats {
 class GroundTruth {
 public:
   GroundTruth(const StateDatabase& database, std::optional<double> collision_distance);
-  // After each step, on the states at its end.
-  void update(const StateDatabase& database);
+  // After each step, on the states at its end; the positions read and the pairs looked at
+  // spread over the threads, with the same result as on one.
+  void update(const StateDatabase& database, const WorkerPool::Spread& spread = WorkerPool::Spread::alone());
   const GroundTruthStats& stats() const { return stats_; }
 
 private:
@@ -41,14 +43,26 @@ private:
     std::uint32_t agent;       // index into tracked_
     std::uint32_t x_at, y_at;  // its x and y in all_states(): read in the entries' order, with no look elsewhere
   };
-  void assign_strips(const StateDatabase& database);
+  // What the pairs of one block of entries gave: the squared distance of its closest pair and
+  // the pair (entries' indices; set only when closer than the closest so far), and those in
+  // contact.
+  struct Block {
+    double best2 = 0;
+    std::size_t closest[2] = {0, 0};
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> contacts;
+  };
+  void assign_strips(const StateDatabase& database, std::size_t begin, std::size_t end);
+  // Pairs (a, b) within `distance` whose a is among the entries [begin, end), in the order a
+  // one-thread scan meets them.
   template <class Visit>
-  void for_each_close_pair(double distance, Visit&& visit) const;
+  void for_each_close_pair(double distance, std::size_t begin, std::size_t end, Visit&& visit) const;
+  void scan(Block& block, double search, double contact, std::size_t begin, std::size_t end) const;
 
   std::vector<std::uint32_t> tracked_;                      // agent indices with x and y
   std::vector<Entry> entries_;                              // by (strip, y), kept sorted step to step
   double strip_width_ = 0;                                  // 0: not chosen yet
   std::vector<std::pair<std::uint32_t, std::uint32_t>> contacts_, contacts_before_;  // sorted pairs (a < b)
+  std::vector<Block> blocks_;  // the scan's, in the entries' order
   GroundTruthStats stats_;
 };
 

@@ -1,6 +1,6 @@
 // The ground-truth metrics on the true states: the closest approach and the collisions that
 // the sweep along x finds are those a brute-force look at every pair at every step finds, on
-// one thread and beside the channel phase on several.
+// one thread, beside the channel phase on several, and spread over them between control steps.
 #include "engine.hpp"
 
 #include <gtest/gtest.h>
@@ -61,32 +61,55 @@ struct BruteForce {
   }
 };
 
+// Runs the circling world for 400 steps on `threads` threads, each agent with a turn rate of its
+// own changing over time (paths cross), and checks every step by brute force: the engine's
+// ground truth, which must agree with the brute force's.
+GroundTruthStats circle_and_check(const WorldConfig& world, unsigned threads, BruteForce& brute) {
+  PluginLoader plugins({ASCARI_PLUGIN_DIR});
+  Engine engine(world, plugins, threads);
+  StateDatabase& db = engine.database();
+  for (int k = 0; k < 400; ++k) {
+    for (std::size_t i = 0; i + 1 < db.size(); ++i) db.command(i)[1] = std::sin(0.01 * k * static_cast<double>(i + 1));
+    engine.step();
+    brute.look(db, 0.25);
+  }
+  const GroundTruthStats g = engine.ground_truth();
+  EXPECT_DOUBLE_EQ(g.min_distance, brute.min_distance) << threads << " threads";
+  EXPECT_EQ(g.collisions, brute.collisions) << threads << " threads";
+  return g;
+}
+
 }  // namespace
 
 // On several threads the ground truth is updated beside the channel phase.
 class GroundTruthOnThreads : public ::testing::TestWithParam<unsigned> {};
 
 TEST_P(GroundTruthOnThreads, ClosestApproachAndCollisionsAsEveryPairAtEveryStepSays) {
-  const WorldConfig world = circling(60, "  COLLISION_DISTANCE: 0.25\n");
-  PluginLoader plugins({ASCARI_PLUGIN_DIR});
-  Engine engine(world, plugins, GetParam());
   BruteForce brute;
-  StateDatabase& db = engine.database();
-  for (int k = 0; k < 400; ++k) {
-    // A turn rate of its own for every agent, changing over time: paths cross.
-    for (std::size_t i = 0; i + 1 < db.size(); ++i) db.command(i)[1] = std::sin(0.01 * k * static_cast<double>(i + 1));
-    engine.step();
-    brute.look(db, 0.25);
-  }
-  const GroundTruthStats& g = engine.ground_truth();
-  EXPECT_DOUBLE_EQ(g.min_distance, brute.min_distance);
+  const GroundTruthStats g = circle_and_check(circling(60, "  COLLISION_DISTANCE: 0.25\n"), GetParam(), brute);
   EXPECT_GT(brute.collisions, 3u) << "the scenario must have collisions to count";
-  EXPECT_EQ(g.collisions, brute.collisions);
   EXPECT_EQ(g.min_distance_pair[0].substr(0, 2), "u_");
   EXPECT_GT(g.first_collision_time, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Threads, GroundTruthOnThreads, ::testing::Values(1u, 3u));
+
+// Between control steps the ground truth has the threads to itself: its positions and its
+// pairs, in blocks, spread over them. The same closest pair (at the same time) and the same
+// collisions as brute force, and as one thread.
+TEST(GroundTruth, SpreadBetweenControlStepsAsOnOneThread) {
+  const WorldConfig world = circling(60, "  COLLISION_DISTANCE: 0.25\n  CONTROL_PERIOD: 0.25\n");
+  ASSERT_EQ(world.control_every, 5u);
+  BruteForce brute_one, brute_three;
+  const GroundTruthStats one = circle_and_check(world, 1, brute_one), three = circle_and_check(world, 3, brute_three);
+  EXPECT_GT(one.collisions, 3u) << "the scenario must have collisions to count";
+  EXPECT_EQ(three.min_distance, one.min_distance);
+  EXPECT_EQ(three.min_distance_time, one.min_distance_time);
+  EXPECT_EQ(three.min_distance_pair[0], one.min_distance_pair[0]);
+  EXPECT_EQ(three.min_distance_pair[1], one.min_distance_pair[1]);
+  EXPECT_EQ(three.collisions, one.collisions);
+  EXPECT_EQ(three.first_collision_time, one.first_collision_time);
+}
 
 TEST(GroundTruth, APairStayingInContactIsOneCollision) {
   const WorldConfig world = parse_world(R"(
