@@ -44,7 +44,6 @@ TEST(Trig, SinesAndCosinesAreThoseOfTheCLibraryToAFewUlps) {
   }
 }
 
-
 // What makes a batch of agents end where each would alone: a value's sine does not depend
 // on how many are taken with it, nor on where it is among them.
 TEST(Trig, AValueGivesTheSameDoublesAloneAndAnywhereAmongOthers) {
