@@ -16,6 +16,7 @@
 #include <cereal/types/tuple.hpp>
 #include <cereal/types/vector.hpp>
 
+#include <functional>
 #include <optional>
 #include <sstream>
 #include <tuple>
@@ -121,6 +122,13 @@ void exchange(std::vector<Agent*> agents, double now) {
 CEREAL_CLASS_VERSION(Versioned, 2)
 
 namespace {
+
+template <class T>
+std::size_t messages_handed_out(Receiver<T>& in) {
+  std::size_t calls = 0;
+  in.receive([&](const Message<T>&) { ++calls; });
+  return calls;
+}
 
 class Transceivers : public ::testing::Test {
 protected:
@@ -228,20 +236,60 @@ TEST_F(Transceivers, StepsWithoutMailBetweenStepsWithMail) {
   }
 }
 
+// receive(on_message) hands each message to a function, decoded into one message reused for
+// the next: every field as the vector gives it, each message once, unread ones waiting, and
+// nothing left over from a larger message before it.
+TEST_F(Transceivers, EachMessageHandedToAFunctionIsTheVectorsMessage) {
+  Sender<Plan> out(a, "plan");
+  Receiver<Plan> as_vector(b, "plan");
+  Receiver<Plan> one_by_one(c, "plan");
+  auto plan = [](int n) {
+    Plan p{std::string(static_cast<std::size_t>(n) * 20, static_cast<char>('a' + n)), {}, {}, std::nullopt, {}, {n, "n"}};
+    p.waypoints.assign(static_cast<std::size_t>(n), Pose{1.0 * n, 2, 3});
+    if (n % 2) p.deadline = n;
+    return p;
+  };
+  const std::vector<std::vector<int>> steps{{3, 1, 2}, {}, {5}, {4, 1}};
+  double now = 0;
+  for (std::size_t step = 0; step < steps.size(); ++step) {
+    for (int n : steps[step]) out.send(plan(n));
+    exchange({&a, &b, &c}, now += 0.1);
+    if (step == 2) continue;  // not read at this step: the next call hands these out first
+    const std::vector<Message<Plan>>& expected = as_vector.receive();
+    std::size_t k = 0;
+    one_by_one.receive([&](const Message<Plan>& m) {
+      ASSERT_LT(k, expected.size()) << "at t = " << now;
+      const Message<Plan>& e = expected[k++];
+      EXPECT_EQ(m.data, e.data) << "message " << k - 1 << " at t = " << now;
+      EXPECT_EQ(m.sender, e.sender);
+      EXPECT_EQ(m.sender_id, e.sender_id);
+      EXPECT_EQ(m.sent_at, e.sent_at);
+      EXPECT_EQ(m.delivered_at, e.delivered_at);
+    });
+    EXPECT_EQ(k, expected.size()) << "at t = " << now;
+  }
+  EXPECT_EQ(messages_handed_out(one_by_one), 0u) << "each message is handed out once";
+}
+
 TEST_F(Transceivers, AMessageOfAnotherTypeIsRefusedNamingBothTypes) {
   Sender<Pose> out(a, "shared");
   Receiver<std::vector<double>> in(b, "shared");
+  Receiver<std::vector<double>> one_by_one(c, "shared");
   out.send({1, 2, 3});
-  exchange({&a, &b}, 0.1);
-  try {
-    in.receive();
-    FAIL() << "a Pose was read as a vector";
-  } catch (const std::runtime_error& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("topic 'shared': a message from 'a' has type '"), std::string::npos) << what;
-    EXPECT_NE(what.find("Pose"), std::string::npos) << what;
-    EXPECT_NE(what.find("but agent 'b' receives 'std::vector<double"), std::string::npos) << what;
-  }
+  exchange({&a, &b, &c}, 0.1);
+  const auto expect_refusal = [](const std::function<void()>& receive, const std::string& agent) {
+    try {
+      receive();
+      FAIL() << "a Pose was read as a vector";
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("topic 'shared': a message from 'a' has type '"), std::string::npos) << what;
+      EXPECT_NE(what.find("Pose"), std::string::npos) << what;
+      EXPECT_NE(what.find("but agent '" + agent + "' receives 'std::vector<double"), std::string::npos) << what;
+    }
+  };
+  expect_refusal([&] { in.receive(); }, "b");
+  expect_refusal([&] { one_by_one.receive([](const Message<std::vector<double>>&) { ADD_FAILURE() << "handed out"; }); }, "c");
 }
 
 TEST_F(Transceivers, OneAgentCannotUseATopicWithTwoTypes) {
@@ -302,8 +350,10 @@ TEST_F(Transceivers, TheBytesAreThoseOfCerealsBinaryArchive) {
 
 // A message whose bytes do not decode as the receiver's type (same type name, another layout:
 // a peer built from other sources) is refused naming the topic, the sender and the type, and
-// never resizes a container to a size read from garbage.
-TEST_F(Transceivers, BytesThatDoNotDecodeAreRefusedNamingTopicSenderAndType) {
+// never resizes a container to a size read from garbage, with either receive().
+namespace {
+
+void refuse_bytes_that_do_not_decode(Agent& a, Agent& b, const std::function<void(Receiver<Plan>&)>& receive) {
   Sender<Plan> out(a, "plan");
   Receiver<Plan> in(b, "plan");
   const Plan plan{"a", {{1, 2, 3}}, {}, std::nullopt, {}, {1, "x"}};
@@ -313,7 +363,7 @@ TEST_F(Transceivers, BytesThatDoNotDecodeAreRefusedNamingTopicSenderAndType) {
     corrupt(a.mailbox_.outbox.begin()->bytes);
     exchange({&a, &b}, 0.1);
     try {
-      in.receive();
+      receive(in);
     } catch (const std::runtime_error& e) {
       return e.what();
     }
@@ -331,6 +381,22 @@ TEST_F(Transceivers, BytesThatDoNotDecodeAreRefusedNamingTopicSenderAndType) {
   out.send(plan);
   exchange({&a, &b}, 0.2);
   EXPECT_EQ(in.receive().at(0).data, plan);
+}
+
+}  // namespace
+
+TEST_F(Transceivers, BytesThatDoNotDecodeAreRefusedNamingTopicSenderAndType) {
+  for (const bool one_by_one : {false, true}) {
+    SCOPED_TRACE(one_by_one ? "receive(on_message)" : "receive()");
+    Agent sender{directory, topics, 0}, receiver{directory, topics, 1};
+    refuse_bytes_that_do_not_decode(sender, receiver, [one_by_one](Receiver<Plan>& in) {
+      if (one_by_one) {
+        in.receive([](const Message<Plan>&) {});
+      } else {
+        in.receive();
+      }
+    });
+  }
 }
 
 // Each message is a cereal archive of its own, even when its values leave something in the

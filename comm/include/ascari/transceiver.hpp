@@ -9,6 +9,7 @@
 //   }
 //   void control(ascari::ControlStep& step) override {
 //     for (const ascari::Message<Pose>& m : poses_->receive()) { ... m.sender, m.data, m.distance() ... }
+//     poses_->receive([&](const ascari::Message<Pose>& m) { ... });   // the same one by one, each valid in the call
 //     poses_->send(Pose{step.state(x_), step.state(y_)});          // broadcast
 //     poses_->send_to("leader", Pose{...});                         // 1-to-1
 //     poses_->send_to({"a", "b"}, Pose{...});                       // 1-to-N
@@ -30,10 +31,12 @@
 #include <cereal/types/utility.hpp>
 #include <cereal/types/vector.hpp>
 
+#include <concepts>
 #include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace ascari {
@@ -100,7 +103,7 @@ public:
   void send_to(const std::vector<std::string>& agents, const T& message) { send_to(std::span<const std::string>(agents), message); }
   void send_to(std::span<const std::string> agents, const T& message) {
     // An archive as fresh for each message: its tables must not span messages.
-    detail::ByteOutputArchive& archive = detail::next_archive<detail::ByteOutputArchive>(buffer_);
+    detail::ByteOutputArchive& archive = detail::next_archive<detail::ByteOutputArchive>();
     archive(message);
     port_->send(id_, agents, archive.written());
   }
@@ -110,7 +113,6 @@ private:
   // What send() reads first, together: with thousands of agents each line is a cache miss.
   MessagePort* port_;
   std::uint32_t id_ = 0;
-  std::vector<std::uint8_t> buffer_;  // reused message after message
   std::string topic_;
 };
 
@@ -138,28 +140,45 @@ public:
     }
     if (received_.empty() && !set_aside_.empty()) received_.swap(set_aside_);
     received_.resize(incoming.size());
-    for (std::size_t i = 0; i < incoming.size(); ++i) {
-      const IncomingMessage& in = incoming[i];
-      Message<T>& m = received_[i];
-      m.sender.assign(in.sender_name);
-      m.sender_id = in.sender;
-      m.sent_at = in.sent_at;
-      m.delivered_at = in.delivered_at;
-      static_cast<Reception&>(m) = in.reception;
-      detail::ByteInputArchive& archive = detail::next_archive<detail::ByteInputArchive>(in.bytes);  // as fresh, like the sender's
-      try {
-        archive(m.data);
-      } catch (const cereal::Exception& e) {
-        // Same type name, different layout: a peer built from other sources.
-        throw std::runtime_error("topic '" + topic_ + "': the message from '" + m.sender + "' does not decode as " +
-                                 std::string(detail::type_name<T>()) + ": " + e.what());
-      }
-    }
+    for (std::size_t i = 0; i < incoming.size(); ++i) decode(incoming[i], received_[i]);
     return received_;
+  }
+
+  // The same messages, each handed to on_message(const Message<T>&) in turn and valid only
+  // during that call: they are decoded one after the other into one message on the stack,
+  // which stays in the cache, where the vector above is the receiver's own memory, a cache
+  // miss per message in a world of thousands of agents. For a law that keeps what it needs
+  // from a message rather than the message itself.
+  template <class OnMessage>
+    requires std::invocable<OnMessage&, const Message<T>&>
+  void receive(OnMessage&& on_message) {
+    const std::span<const IncomingMessage> incoming = port_->take(id_);
+    if (incoming.empty()) return;
+    Message<T> m;
+    for (const IncomingMessage& in : incoming) {
+      decode(in, m);
+      on_message(std::as_const(m));
+    }
   }
   const std::string& topic() const { return topic_; }
 
 private:
+  void decode(const IncomingMessage& in, Message<T>& m) const {
+    m.sender.assign(in.sender_name);
+    m.sender_id = in.sender;
+    m.sent_at = in.sent_at;
+    m.delivered_at = in.delivered_at;
+    static_cast<Reception&>(m) = in.reception;
+    detail::ByteInputArchive& archive = detail::next_archive<detail::ByteInputArchive>(in.bytes);  // as fresh, like the sender's
+    try {
+      archive(m.data);
+    } catch (const cereal::Exception& e) {
+      // Same type name, different layout: a peer built from other sources.
+      throw std::runtime_error("topic '" + topic_ + "': the message from '" + m.sender + "' does not decode as " +
+                               std::string(detail::type_name<T>()) + ": " + e.what());
+    }
+  }
+
   // What receive() reads at every step, together: with thousands of agents each line is a
   // cache miss.
   MessagePort* port_;

@@ -127,12 +127,12 @@ public:
   }
 
   void control(ascari::ControlStep& step) override {
-    for (const ascari::Message<BeaconMessage>& m : receiver_->receive()) {
+    receiver_->receive([this](const ascari::Message<BeaconMessage>& m) {
       ++heard_;
       std::uint64_t& expected = expected_counter(m.sender_id);
       if (m.data.counter != expected) ++gaps_;
       expected = m.data.counter + 1;
-    }
+    });
     if (v_ != absent) step.command(ascari::CommandId{v_}, v_value_);
     if (w_ != absent) step.command(ascari::CommandId{w_}, w_value_);
 

@@ -61,26 +61,23 @@ private:
 
 class ByteOutputArchive : public cereal::OutputArchive<ByteOutputArchive, cereal::AllowEmptyClassElision>, public ArchiveState {
 public:
-  // Writes over `buffer` from its start, growing it when needed and never shrinking it, so
-  // that a buffer kept from message to message stops allocating: the message is the first
-  // written() bytes.
-  explicit ByteOutputArchive(std::vector<std::uint8_t>& buffer) : OutputArchive(this), buffer_(&buffer) {}
-  // The next message, over `buffer`; only while clean().
-  void restart(std::vector<std::uint8_t>& buffer) {
-    buffer_ = &buffer;
-    written_ = 0;
-  }
+  // Writes into a buffer of its own from its start, growing it when needed and never
+  // shrinking it, so that an archive kept from message to message stops allocating: the
+  // message is the first written() bytes.
+  ByteOutputArchive() : OutputArchive(this) {}
+  // The next message; only while clean().
+  void restart() { written_ = 0; }
 
   void saveBinary(const void* data, std::size_t size) {
     if (size == 0) return;  // data may be null then (an empty container's), which memcpy must not see
-    if (buffer_->size() - written_ < size) buffer_->resize(std::max(2 * buffer_->size(), written_ + size));
-    std::memcpy(buffer_->data() + written_, data, size);
+    if (buffer_.size() - written_ < size) buffer_.resize(std::max(2 * buffer_.size(), written_ + size));
+    std::memcpy(buffer_.data() + written_, data, size);
     written_ += size;
   }
-  std::span<const std::uint8_t> written() const { return std::span<const std::uint8_t>(*buffer_).first(written_); }
+  std::span<const std::uint8_t> written() const { return std::span<const std::uint8_t>(buffer_).first(written_); }
 
 private:
-  std::vector<std::uint8_t>* buffer_;
+  std::vector<std::uint8_t> buffer_;
   std::size_t written_ = 0;
 };
 
@@ -130,15 +127,16 @@ void prologue(Archive& archive, const T&) {
 }
 
 // This thread's archive for the next message: building and destroying cereal's tables for
-// each message cost about 200 instructions, more than reading a small message. A fresh one
-// after an archive that was left state (or a message that failed part-way through one).
-template <class Archive, class Target>
-Archive& next_archive(Target&& target) {
+// each message cost about 200 instructions, more than reading a small message, and the output
+// archive's buffer stays in the cache from one agent's message to the next. A fresh one after
+// an archive that was left state (or a message that failed part-way through one).
+template <class Archive, class... Target>
+Archive& next_archive(Target&&... target) {
   thread_local std::optional<Archive> archive;
   if (archive && archive->clean()) {
-    archive->restart(target);
+    archive->restart(target...);
   } else {
-    archive.emplace(target);
+    archive.emplace(target...);
   }
   return *archive;
 }
