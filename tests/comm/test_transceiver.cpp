@@ -3,6 +3,7 @@
 // wire (cereal's binary archive), and refusing bytes that do not decode.
 #include "mailbox.hpp"
 
+#include <ascari/neighbours.hpp>
 #include <ascari/transceiver.hpp>
 
 #include <gtest/gtest.h>
@@ -269,6 +270,34 @@ TEST_F(Transceivers, EachMessageHandedToAFunctionIsTheVectorsMessage) {
     EXPECT_EQ(k, expected.size()) << "at t = " << now;
   }
   EXPECT_EQ(messages_handed_out(one_by_one), 0u) << "each message is handed out once";
+}
+
+// Neighbours keeps each sender's newest message, whether it takes them from the receiver one by
+// one (receive_from) or from the vector.
+TEST_F(Transceivers, NeighboursKeepEachSendersNewestMessageEitherWay) {
+  Sender<Pose> from_a(a, "pose"), from_c(c, "pose");
+  Receiver<Pose> in(b, "pose");
+  Neighbours<Pose> one_by_one, from_vector;
+  const auto latest = [](const Neighbours<Pose>& n) {
+    std::map<std::uint32_t, double> x_by_id;
+    for (const auto& e : n) x_by_id[e.id] = e.data.x;
+    return x_by_id;
+  };
+  const std::vector<std::vector<std::pair<Sender<Pose>*, double>>> steps{{{&from_a, 1}, {&from_c, 2}}, {{&from_a, 3}, {&from_a, 4}}, {}, {{&from_c, 5}}};
+  double now = 0;
+  for (const auto& sent : steps) {
+    for (const auto& [sender, x] : sent) sender->send(Pose{x, 0, 0});
+    exchange({&a, &b, &c}, now += 0.1);
+    if (now < 0.25) {
+      one_by_one.receive_from(in);
+    } else {
+      from_vector.hear(in.receive());  // the same messages from here on, the other way
+    }
+  }
+  // Of two messages sent at one step, the later counts.
+  EXPECT_EQ(latest(one_by_one), (std::map<std::uint32_t, double>{{0, 4}, {2, 2}}));
+  EXPECT_EQ(latest(from_vector), (std::map<std::uint32_t, double>{{2, 5}}));
+  for (const auto& e : one_by_one) EXPECT_DOUBLE_EQ(e.sent_at, e.id == 0 ? 0.2 - 0.01 : 0.1 - 0.01);
 }
 
 TEST_F(Transceivers, AMessageOfAnotherTypeIsRefusedNamingBothTypes) {

@@ -19,17 +19,23 @@ public:
     double sent_at;
   };
 
+  // Takes what the receiver (or transceiver) has: hear() for each message, decoded one by one
+  // (Receiver::receive(on_message)), the faster with thousands of agents.
+  void receive_from(Receiver<T>& receiver) {
+    receiver.receive([this](const Message<T>& m) { hear(m); });
+  }
   // Keeps, for each sender, its newest message (by sending time) among those heard so far.
-  void hear(const std::vector<Message<T>>& messages) {
-    for (const Message<T>& m : messages) {
-      const auto it = std::find_if(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.id == m.sender_id; });
-      if (it == entries_.end()) {
-        entries_.push_back({m.sender_id, m.data, m.sent_at});
-      } else if (m.sent_at >= it->sent_at) {
-        it->data = m.data;
-        it->sent_at = m.sent_at;
-      }
+  void hear(const Message<T>& m) {
+    const auto it = std::find_if(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.id == m.sender_id; });
+    if (it == entries_.end()) {
+      entries_.push_back({m.sender_id, m.data, m.sent_at});
+    } else if (m.sent_at >= it->sent_at) {
+      it->data = m.data;
+      it->sent_at = m.sent_at;
     }
+  }
+  void hear(const std::vector<Message<T>>& messages) {
+    for (const Message<T>& m : messages) hear(m);
   }
   // Drops what was sent more than `memory` seconds before `now`.
   void forget_older_than(double now, double memory) {

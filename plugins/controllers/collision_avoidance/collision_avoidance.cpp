@@ -83,7 +83,7 @@ public:
 
   void control(ascari::ControlStep& step) override {
     const double t = step.time(), x = step.state(x_), y = step.state(y_), theta = step.state(theta_);
-    neighbours_.hear(channel_->receive());
+    neighbours_.receive_from(*channel_);
     neighbours_.forget_older_than(t, memory_);
 
     // Where to head: the goal, pushed away from the neighbours near enough.

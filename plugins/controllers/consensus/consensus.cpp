@@ -58,7 +58,7 @@ public:
   }
 
   void control(ascari::ControlStep& step) override {
-    heard_.hear(channel_->receive());  // the latest value of each neighbour counts once per update
+    heard_.receive_from(*channel_);  // the latest value of each neighbour counts once per update
     if (update_.due(step.time())) {
       double pull = 0;
       for (const auto& n : heard_) pull += n.data - x_;

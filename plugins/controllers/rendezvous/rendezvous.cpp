@@ -58,7 +58,7 @@ public:
 
   void control(ascari::ControlStep& step) override {
     const double t = step.time(), x = step.state(x_), y = step.state(y_);
-    neighbours_.hear(channel_->receive());
+    neighbours_.receive_from(*channel_);
     neighbours_.forget_older_than(t, memory_);
     double cx = x, cy = y;
     for (const auto& n : neighbours_) {
