@@ -127,6 +127,9 @@ public:
   }
 
   void control(ascari::ControlStep& step) override {
+    // The table of senders asked for now, while the port hands out the messages: with 10,000
+    // agents it is a cache miss, for which the first look-up would otherwise wait.
+    __builtin_prefetch(next_counter_.data());
     receiver_->receive([this](const ascari::Message<BeaconMessage>& m) {
       ++heard_;
       std::uint64_t& expected = expected_counter(m.sender_id);
