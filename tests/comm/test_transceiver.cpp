@@ -43,6 +43,15 @@ struct Plan {
   bool operator==(const Plan&) const = default;
 };
 
+// A plan whose string and containers grow with n, and whose optional is set for odd n only:
+// a message decoded over a larger one before it would show what it left.
+Plan plan_of_size(int n) {
+  Plan p{std::string(static_cast<std::size_t>(n) * 20, static_cast<char>('a' + n)), {}, {}, std::nullopt, {}, {n, "n"}};
+  p.waypoints.assign(static_cast<std::size_t>(n), Pose{1.0 * n, 2, 3});
+  if (n % 2) p.deadline = n;
+  return p;
+}
+
 // Values cereal records something about in an archive: a class version (written once per
 // archive), shared pointers (an id per object), a virtual base (serialized once per archive).
 struct Versioned {
@@ -214,23 +223,18 @@ TEST_F(Transceivers, UnreadMessagesWaitForTheNextReceive) {
 TEST_F(Transceivers, StepsWithoutMailBetweenStepsWithMail) {
   Sender<Plan> out(a, "plan");
   Receiver<Plan> in(b, "plan");
-  auto plan = [](int n) {
-    Plan p{std::string(static_cast<std::size_t>(n) * 20, static_cast<char>('a' + n)), {}, {}, std::nullopt, {}, {n, "n"}};
-    p.waypoints.assign(static_cast<std::size_t>(n), Pose{1.0 * n, 2, 3});
-    return p;
-  };
   const std::vector<std::vector<int>> steps{{3, 1, 2}, {}, {1}, {}, {}, {4, 2, 5, 1, 3}, {2, 2}, {}, {6}};
   const std::vector<Message<Plan>>* first = nullptr;
   double now = 0;
   for (const std::vector<int>& sent : steps) {
-    for (int n : sent) out.send(plan(n));
+    for (int n : sent) out.send(plan_of_size(n));
     exchange({&a, &b}, now += 0.1);
     const std::vector<Message<Plan>>& got = in.receive();
     if (!first) first = &got;
     EXPECT_EQ(&got, first) << "receive() returns the receiver's own vector at every step";
     ASSERT_EQ(got.size(), sent.size()) << "at t = " << now;
     for (std::size_t k = 0; k < sent.size(); ++k) {
-      EXPECT_EQ(got[k].data, plan(sent[k])) << "message " << k << " at t = " << now;
+      EXPECT_EQ(got[k].data, plan_of_size(sent[k])) << "message " << k << " at t = " << now;
       EXPECT_EQ(got[k].sender, "a");
       EXPECT_DOUBLE_EQ(got[k].delivered_at, now);
     }
@@ -244,16 +248,10 @@ TEST_F(Transceivers, EachMessageHandedToAFunctionIsTheVectorsMessage) {
   Sender<Plan> out(a, "plan");
   Receiver<Plan> as_vector(b, "plan");
   Receiver<Plan> one_by_one(c, "plan");
-  auto plan = [](int n) {
-    Plan p{std::string(static_cast<std::size_t>(n) * 20, static_cast<char>('a' + n)), {}, {}, std::nullopt, {}, {n, "n"}};
-    p.waypoints.assign(static_cast<std::size_t>(n), Pose{1.0 * n, 2, 3});
-    if (n % 2) p.deadline = n;
-    return p;
-  };
   const std::vector<std::vector<int>> steps{{3, 1, 2}, {}, {5}, {4, 1}};
   double now = 0;
   for (std::size_t step = 0; step < steps.size(); ++step) {
-    for (int n : steps[step]) out.send(plan(n));
+    for (int n : steps[step]) out.send(plan_of_size(n));
     exchange({&a, &b, &c}, now += 0.1);
     if (step == 2) continue;  // not read at this step: the next call hands these out first
     const std::vector<Message<Plan>>& expected = as_vector.receive();
