@@ -249,6 +249,7 @@ bool MessageRouter::prepare_route(std::vector<Mailbox>& mailboxes, const StateDa
       const auto sender = static_cast<AgentId>(i);
       sending_.push_back(sender);
       first_evaluation_.push_back(static_cast<std::uint32_t>(evaluations_.size()));
+      std::uint64_t sequence = stats_.agents[sender].sent;
       for (OutgoingMessage& message : mailboxes[i].outbox) {
         Chain& chain = chain_of(message.topic);
         if (chain.senders.empty() || chain.senders.back() != sender) chain.senders.push_back(sender);
@@ -257,6 +258,7 @@ bool MessageRouter::prepare_route(std::vector<Mailbox>& mailboxes, const StateDa
         e.sender = sender;
         e.chain = &chain;
         e.id = next_id_++;
+        e.sequence = sequence++;
         e.topic = topic_name(message.topic);
         e.type = type_name(message.type_hash);
       }
@@ -315,7 +317,7 @@ void MessageRouter::evaluate_one(Evaluation& e, std::vector<Candidate>& candidat
   Chain& chain = *e.chain;
   ChannelChain& stages = chain.stages;
   const AgentId sender = e.sender;
-  const MessageInfo info{e.id, sender, out.broadcast, e.topic, e.type, out.bytes, routing_time_, routing_step_};
+  const MessageInfo info{e.id, sender, out.broadcast, e.topic, e.type, out.bytes, routing_time_, routing_step_, e.sequence};
   const std::size_t first = candidates.size();
   const std::size_t n = views_.size();
   const bool from_real = !real_.empty() && real_[sender];
@@ -417,7 +419,7 @@ void MessageRouter::commit_one(const Evaluation& e, std::span<const Candidate> c
   stats_.agents[sender].bytes_sent += out.bytes.size();
   stats_.bytes_sent += out.bytes.size();
   const std::shared_ptr<SharedMessage> stored = store(out, sender, routing_step_, routing_time_);
-  const MessageInfo info{e.id, sender, out.broadcast, e.topic, e.type, stored->bytes, routing_time_, routing_step_};
+  const MessageInfo info{e.id, sender, out.broadcast, e.topic, e.type, stored->bytes, routing_time_, routing_step_, e.sequence};
   if (keep_events_)
     events_.push_back({MessageEvent::Kind::sent, info.id, sender, sender, info.topic, info.type_name, info.bytes.size(), routing_step_,
                        routing_step_, -1, {}, {}});

@@ -195,6 +195,7 @@ private:
     AgentId sender = 0;
     Chain* chain = nullptr;
     std::uint64_t id = 0;
+    std::uint64_t sequence = 0;  // MessageInfo::sequence
     std::string_view topic, type;
     unsigned worker = 0;
     std::uint32_t first = 0, count = 0;  // in scratch_[worker].candidates

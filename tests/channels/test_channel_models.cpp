@@ -9,12 +9,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -518,7 +518,7 @@ std::vector<bool> drop_decisions(FilterModule& drop, std::size_t messages, Agent
   Verdict v;
   for (std::uint64_t id = 0; id < messages; ++id) {
     const AgentId sender = static_cast<AgentId>(id % senders);
-    const MessageInfo m{id, sender, true, "t", "T", bytes, 0.01 * static_cast<double>(id), id};
+    const MessageInfo m{id, sender, true, "t", "T", bytes, 0.01 * static_cast<double>(id), id, id / senders};
     for (AgentId r = 0; r < receivers; ++r) {
       v.reset(0);
       drop.forward(m, r, v);
@@ -576,20 +576,20 @@ TEST(Drop, ALinksDecisionsDoNotDependOnOtherLinksTraffic) {
   std::vector<bool> a, b;
   Verdict v;
   std::uint64_t id = 0;
-  for (int k = 0; k < 500; ++k) {
-    const MessageInfo m{id++, 3, false, "t", "T", bytes, 0.0, 0};
+  for (std::uint64_t sequence = 0; sequence < 500; ++sequence) {  // each sender's message number
+    const MessageInfo m{id++, 3, false, "t", "T", bytes, 0.0, 0, sequence};
     v.reset(0);
     alone->forward(m, 8, v);
     a.push_back(v.dropped());
 
     for (AgentId other : {8u, 1u, 2u}) {
-      const MessageInfo noise{id++, other, true, "t", "T", bytes, 0.0, 0};
+      const MessageInfo noise{id++, other, true, "t", "T", bytes, 0.0, 0, sequence};
       for (AgentId r : {3u, 8u, 4u}) {
         v.reset(0);
         busy->forward(noise, r, v);
       }
     }
-    const MessageInfo same{id++, 3, false, "t", "T", bytes, 0.0, 0};
+    const MessageInfo same{id++, 3, false, "t", "T", bytes, 0.0, 0, sequence};
     v.reset(0);
     busy->forward(same, 4, v);  // same sender, another receiver
     v.reset(0);
@@ -598,6 +598,7 @@ TEST(Drop, ALinksDecisionsDoNotDependOnOtherLinksTraffic) {
   }
   EXPECT_EQ(a, b);
   EXPECT_GT(std::count(a.begin(), a.end(), true), 150);
+  EXPECT_LT(std::count(a.begin(), a.end(), true), 350);
 }
 
 TEST(Drop, ParameterErrorsNameTheirPlace) {
@@ -616,7 +617,7 @@ std::vector<bool> link_losses(FilterModule& stage, AgentId sender, AgentId recei
   Verdict v;
   for (std::uint64_t id = 0; id < messages; ++id) {
     v.reset(0);
-    stage.forward(MessageInfo{id, sender, true, "t", "T", bytes, 0.0, id}, receiver, v);
+    stage.forward(MessageInfo{id, sender, true, "t", "T", bytes, 0.0, id, id}, receiver, v);
     out.push_back(v.dropped());
     if (v.dropped() && reason) *reason = v.reason();
   }
@@ -663,12 +664,12 @@ TEST(BurstLoss, ALinksLossesDependOnlyOnItsOwnMessages) {
   for (std::uint64_t id = 0; id < 300; ++id) {
     for (AgentId other : {4u, 9u}) {  // the same sender to others, and the reverse link
       v.reset(0);
-      busy->forward(MessageInfo{id, 3, true, "t", "T", bytes, 0.0, id}, other, v);
+      busy->forward(MessageInfo{id, 3, true, "t", "T", bytes, 0.0, id, id}, other, v);
       v.reset(0);
-      busy->forward(MessageInfo{id, 8, true, "t", "T", bytes, 0.0, id}, 3, v);
+      busy->forward(MessageInfo{id, 8, true, "t", "T", bytes, 0.0, id, id}, 3, v);
     }
     v.reset(0);
-    busy->forward(MessageInfo{id, 3, true, "t", "T", bytes, 0.0, id}, 8, v);
+    busy->forward(MessageInfo{id, 3, true, "t", "T", bytes, 0.0, id, id}, 8, v);
     b.push_back(v.dropped());
   }
   EXPECT_EQ(a, b);
@@ -707,7 +708,7 @@ RadioOutcome radio_losses(FilterModule& radio, double d, std::size_t bytes, int 
   Verdict v;
   int lost = 0;
   for (int k = 0; k < messages; ++k) {
-    const MessageInfo m{static_cast<std::uint64_t>(k), 0, true, "t", "T", payload, 0.0, 0};
+    const MessageInfo m{static_cast<std::uint64_t>(k), 0, true, "t", "T", payload, 0.0, 0, static_cast<std::uint64_t>(k)};
     v.reset(0, attenuation);
     radio.forward(m, 1, v);
     lost += v.dropped();
@@ -809,7 +810,7 @@ TEST(Radio, ChangeTakesTheNewParametersAndKeepsTheStreams) {
   const std::vector<std::uint8_t> payload(20, 0);
   int lost = 0;
   for (int k = 0; k < 2000; ++k) {
-    const MessageInfo m{static_cast<std::uint64_t>(k), 0, true, "t", "T", payload, 0.0, 0};
+    const MessageInfo m{static_cast<std::uint64_t>(k), 0, true, "t", "T", payload, 0.0, 0, static_cast<std::uint64_t>(k)};
     Verdict a, b;
     changed->forward(m, 1, a);
     fresh->forward(m, 1, b);
@@ -894,10 +895,10 @@ void each_decision_is_the_formulas(bool qpsk) {
   for (std::uint64_t k = 0; k < 3000; ++k) {
     const AgentId s = static_cast<AgentId>(dice() % n);
     const std::size_t bytes = dice() % 2 ? dice() % 60 : dice() % 5001;
-    const MessageInfo m{k, s, true, "t", "T", std::span(payload.data(), bytes), 0.0, 0};
+    const MessageInfo m{k, s, true, "t", "T", std::span(payload.data(), bytes), 0.0, 0, k};
     for (AgentId r = 0; r < n; ++r) {
       if (r == s || dice() % 3) continue;
-      const auto [u1, u2, u3] = random.uniforms<3>(s, r);
+      const auto [u1, u2, u3] = random.uniforms<3>(m, r);
       const double dx = w.views[r].x - w.views[s].x, dy = w.views[r].y - w.views[s].y, d = std::sqrt(dx * dx + dy * dy);
       const double power = -40 - 10.0 * 3 * std::log10(std::max(d, 1.0)) -
                            5 * std::sqrt(-2.0 * std::log1p(-u1)) * std::cos(2.0 * 3.141592653589793 * u2);
@@ -928,59 +929,78 @@ TEST(Radio, EachDecisionIsTheFormulasWithItsDraws) {
 // ---------------------------------------------------------------------------------------
 // LinkRandom
 
-// The streams as they were first defined: a hash map from the link to its number of draws.
-struct ReferenceLinkRandom {
-  std::uint64_t seed;
-  std::map<std::uint64_t, std::uint64_t> draws;
-  static std::uint64_t mix(std::uint64_t z) {
+// The draws as defined: SplitMix64 from a key made of the seed, the link and the sender's
+// number for the message.
+double reference_draw(std::uint64_t seed, AgentId sender, AgentId receiver, std::uint64_t sequence, std::uint32_t k) {
+  const auto mix = [](std::uint64_t z) {
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
     return z ^ (z >> 31);
-  }
-  double uniform(AgentId sender, AgentId receiver) {
-    const std::uint64_t link = (static_cast<std::uint64_t>(sender) << 32) | receiver;
-    const std::uint64_t n = draws[link]++;
-    return static_cast<double>(mix(seed ^ mix(link + 0x9e3779b97f4a7c15ull) ^ (n * 0xd1b54a32d192ed03ull)) >> 11) * 0x1.0p-53;
-  }
-};
+  };
+  const std::uint64_t link = (static_cast<std::uint64_t>(sender) << 32) | receiver;
+  const std::uint64_t key = mix(seed ^ mix(link + 0x9e3779b97f4a7c15ull) ^ (sequence * 0xd1b54a32d192ed03ull));
+  return static_cast<double>(mix(key + (k + 1) * 0x9e3779b97f4a7c15ull) >> 11) * 0x1.0p-53;
+}
 
-TEST(LinkRandom, TheNthDrawOfALinkDependsOnlyOnTheSeedTheLinkAndN) {
-  LinkRandom random(42);
-  ReferenceLinkRandom reference{42, {}};
+MessageInfo message_numbered(AgentId sender, std::uint64_t sequence) {
+  MessageInfo m;
+  m.sender = sender;
+  m.sequence = sequence;
+  return m;
+}
+
+TEST(LinkRandom, AMessagesDrawsDependOnlyOnTheSeedTheLinkAndTheSendersNumberForIt) {
+  const LinkRandom random(42);
   std::mt19937_64 dice(1);
-  // Broadcasts (ascending receivers), repeated and descending look-ups, new links anywhere in
-  // a row, and a few large ids.
-  for (int k = 0; k < 20000; ++k) {
-    const AgentId sender = static_cast<AgentId>(dice() % 50) + (k % 97 == 0 ? 100000 : 0);
-    switch (dice() % 4) {
-      case 0:
-        for (AgentId r = static_cast<AgentId>(dice() % 5); r < 60; r += 1 + static_cast<AgentId>(dice() % 7))
-          ASSERT_EQ(random.uniform(sender, r), reference.uniform(sender, r));
-        break;
-      case 1:
-        for (AgentId r = 60; r-- > 0;) {
-          if (dice() % 5 != 0) continue;
-          ASSERT_EQ(random.uniform(sender, r), reference.uniform(sender, r));
-        }
-        break;
-      case 2: {
-        const AgentId r = static_cast<AgentId>(dice() % 200);
-        const auto three = random.uniforms<3>(sender, r);
-        for (double u : three) ASSERT_EQ(u, reference.uniform(sender, r));
-        break;
-      }
-      default: {
-        const AgentId r = static_cast<AgentId>(dice() % 200);
-        ASSERT_EQ(random.uniform(sender, r, -2, 3), -2 + 5 * reference.uniform(sender, r));
-      }
-    }
+  for (int n = 0; n < 20000; ++n) {
+    const AgentId sender = static_cast<AgentId>(dice() % 50) + (n % 97 == 0 ? 100000 : 0);
+    const AgentId receiver = static_cast<AgentId>(dice() % 200);
+    const std::uint64_t sequence = dice() % 1000;
+    const std::uint32_t k = static_cast<std::uint32_t>(dice() % 4);
+    MessageInfo m = message_numbered(sender, sequence);
+    // What else the message carries does not count: nor does any draw asked for before.
+    m.id = dice();
+    m.broadcast = dice() % 2;
+    m.topic = n % 2 ? "pose" : "";
+    m.sent_at = static_cast<double>(dice() % 100);
+    m.sent_step = dice() % 100;
+    const double expected = reference_draw(42, sender, receiver, sequence, k);
+    ASSERT_EQ(random.uniform(m, receiver, k), expected) << sender << " -> " << receiver << ", message " << sequence << ", draw " << k;
+    ASSERT_EQ(random.uniforms<4>(m, receiver)[k], expected);
+    ASSERT_EQ(random.uniform_in(m, receiver, -2, 3, k), -2 + 5 * expected);
   }
-  // A copy goes on from where the original was, on its own.
-  LinkRandom copy = random;
-  const double next = random.uniform(3, 4);
-  EXPECT_EQ(copy.uniform(3, 4), next);
-  EXPECT_EQ(next, reference.uniform(3, 4));
-  EXPECT_NE(LinkRandom(43).uniform(3, 4), LinkRandom(42).uniform(3, 4));
+  EXPECT_EQ(random.uniform(message_numbered(3, 7), 4), reference_draw(42, 3, 4, 7, 0));
+  EXPECT_NE(LinkRandom(43).uniform(message_numbered(3, 7), 4), random.uniform(message_numbered(3, 7), 4));
+  EXPECT_NE(random.uniform(message_numbered(4, 7), 3), random.uniform(message_numbered(3, 7), 4));  // a link has a direction
+}
+
+// Uniform on [0, 1), whatever varies: the sender's message number on one link, the receiver of
+// one message, the draw of one message on one link; and one message's draw is not correlated
+// with the next message's on the link. A chi-squared test over 20 bins (19 degrees of freedom:
+// above 48 with probability 1e-4) and a bound of 4 standard errors on the correlation.
+TEST(LinkRandom, DrawsAreUniformAndUncorrelatedAlongEveryKey) {
+  const LinkRandom random(7);
+  constexpr std::size_t draws = 100000, bins = 20;
+  const auto chi_squared = [&](auto&& draw) {
+    std::array<double, bins> count{};
+    for (std::size_t n = 0; n < draws; ++n) {
+      const double u = draw(n);
+      EXPECT_GE(u, 0.0);
+      EXPECT_LT(u, 1.0);
+      count[static_cast<std::size_t>(u * bins)] += 1;
+    }
+    double chi = 0;
+    for (double c : count) chi += (c - draws / bins) * (c - draws / bins) / (draws / bins);
+    return chi;
+  };
+  EXPECT_LT(chi_squared([&](std::size_t n) { return random.uniform(message_numbered(5, n), 6); }), 48);
+  EXPECT_LT(chi_squared([&](std::size_t n) { return random.uniform(message_numbered(5, 9), static_cast<AgentId>(n)); }), 48);
+  EXPECT_LT(chi_squared([&](std::size_t n) { return random.uniform(message_numbered(5, 9), 6, static_cast<std::uint32_t>(n)); }), 48);
+  double sum = 0;
+  for (std::size_t n = 0; n < draws; ++n)
+    sum += (random.uniform(message_numbered(5, n), 6) - 0.5) * (random.uniform(message_numbered(5, n + 1), 6) - 0.5);
+  const double correlation = sum / draws * 12;  // a uniform's variance is 1/12
+  EXPECT_LT(std::abs(correlation), 4 / std::sqrt(static_cast<double>(draws)));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -1187,7 +1207,7 @@ TEST(Delay, WithoutJitterExactlyTheMeanAddedToWhatCameBefore) {
   const std::vector<std::uint8_t> bytes(8, 0);
   Verdict v;
   for (std::uint64_t id = 0; id < 50; ++id) {
-    const MessageInfo m{id, static_cast<AgentId>(id % 5), true, "t", "T", bytes, 0.0, 0};
+    const MessageInfo m{id, static_cast<AgentId>(id % 5), true, "t", "T", bytes, 0.0, 0, id / 5};
     v.reset(0);
     delay->receive(m, v);
     delay->forward(m, 7, v);
@@ -1212,7 +1232,7 @@ TEST(Delay, JitterStaysWithinItsBoundsAndIsReproducible) {
   const int pairs = 20000;
   Verdict v, w;
   for (int k = 0; k < pairs; ++k) {
-    const MessageInfo m{static_cast<std::uint64_t>(k), static_cast<AgentId>(k % 13), true, "t", "T", bytes, 0.0, 0};
+    const MessageInfo m{static_cast<std::uint64_t>(k), static_cast<AgentId>(k % 13), true, "t", "T", bytes, 0.0, 0, static_cast<std::uint64_t>(k / 13)};
     v.reset(0);
     a->forward(m, static_cast<AgentId>(k % 7), v);
     w.reset(0);
@@ -1236,7 +1256,7 @@ TEST(Delay, JitterLargerThanTheMeanIsClampedAtZero) {
   int zeros = 0;
   Verdict v;
   for (int k = 0; k < 10000; ++k) {
-    const MessageInfo m{static_cast<std::uint64_t>(k), 1, true, "t", "T", bytes, 0.0, 0};
+    const MessageInfo m{static_cast<std::uint64_t>(k), 1, true, "t", "T", bytes, 0.0, 0, static_cast<std::uint64_t>(k)};
     v.reset(0);
     delay->forward(m, 2, v);
     EXPECT_GE(v.delay(), 0.0);

@@ -160,6 +160,63 @@ TEST(ChannelRuns, ASeedChangesTheDropsButNotTheAccounting) {
   EXPECT_NE(a.heard, b.heard);
 }
 
+// A sender's losses on a link are its own: agents added to the world after it, sending every
+// step, change nothing of which of its messages each random stage drops, delays or weakens on
+// the way to whom. The stages draw per message of the sender, not per message of the run.
+TEST(ChannelRuns, ALinksLossesDoNotChangeWhenOtherAgentsSendMore) {
+  const auto first_agents_events = [](bool chatter) {
+    std::string yaml = R"(
+WORLD:
+  TIME_STEP: 0.01
+  SEED: 5
+  BEHAVIORS:
+  - name: bot
+    states: [x, y, theta]
+    control_commands: [v, w]
+    DYNAMIC_MAP: {x: 'v*cos(theta)', y: 'v*sin(theta)', theta: 'w'}
+  AGENTS:
+  - {agent: a, COUNT: 4, BEHAVIOR: bot, CONTROLLER: beacon, INITIAL: {x: '3*i', y: 0, theta: 0}, period: 0.02}
+)";
+    if (chatter) yaml += "  - {agent: c, COUNT: 6, BEHAVIOR: bot, CONTROLLER: beacon, INITIAL: {x: 'i', y: 2, theta: 0}, period: 0.01}\n";
+    yaml += R"(  COMMUNICATION:
+  - plugin: radio
+    exponent: 3.5
+    shadowing: 6
+    noise_floor: -80
+  - plugin: burst_loss
+    p_good_bad: 0.2
+    p_bad_good: 0.3
+  - plugin: drop
+    probability: 0.3
+  - plugin: delay
+    mean: 0.02
+    jitter: 0.02
+)";
+    const WorldConfig world = parse_world(yaml, "chatter.yaml", {});
+    PluginLoader p = plugins();
+    Engine engine(world, p, 2);
+    engine.keep_message_events(true);
+    std::vector<std::string> lines;
+    for (int k = 0; k < 150; ++k) {
+      engine.step();
+      for (const MessageEvent& e : engine.message_events())
+        if (e.kind != MessageEvent::Kind::sent && e.sender < 4 && e.receiver < 4)
+          lines.push_back(fmt::format("{} {}>{} sent {} at {} stage {} '{}' rssi {}", static_cast<int>(e.kind), e.sender, e.receiver,
+                                      e.sent_step, e.step, e.stage, e.reason, e.reception.rssi));
+    }
+    std::sort(lines.begin(), lines.end());  // deliveries come in their step's order of receivers
+    return lines;
+  };
+  const std::vector<std::string> quiet = first_agents_events(false), busy = first_agents_events(true);
+  ASSERT_GT(quiet.size(), 500u);
+  for (const char* reason : {"'packet error'", "'random loss'", "'burst loss (bad state)'"})
+    EXPECT_NE(std::find_if(quiet.begin(), quiet.end(), [&](const std::string& l) { return l.find(reason) != std::string::npos; }),
+              quiet.end())
+        << reason;
+  ASSERT_EQ(busy.size(), quiet.size());
+  for (std::size_t k = 0; k < quiet.size(); ++k) ASSERT_EQ(busy[k], quiet[k]) << "event " << k;
+}
+
 TEST(ChannelRuns, DelayIsQuantisedToSteps) {
   // 0.05 s at TIME_STEP 0.01: every message readable five steps after it was sent.
   const Outcome r = run(beacon_world(R"(
@@ -293,6 +350,9 @@ TEST(ChannelRuns, EveryEventIsTheSameOnOneAndThreeThreads) {
   - plugin: delay
     mean: 0.03
     jitter: 0.02
+  - plugin: schedule
+    events:
+    - {from: 0.2, until: 0.4, loss: 0.5}
 )";
   const std::string walls = R"(  OBSTACLES:
   - {wall: [[5, 0], [5, 14]]}
@@ -301,7 +361,7 @@ TEST(ChannelRuns, EveryEventIsTheSameOnOneAndThreeThreads) {
 )";
   std::uint64_t without_walls = 0;  // deliveries
   for (const bool with_walls : {false, true}) {
-    SCOPED_TRACE(with_walls ? "[range, line_of_sight, radio, drop, delay], walls" : "[range, radio, drop, delay]");
+    SCOPED_TRACE(with_walls ? "[range, line_of_sight, radio, drop, delay, schedule], walls" : "[range, radio, drop, delay, schedule]");
     std::string text = beacon_world(std::string("  - plugin: range") + (with_walls ? "\n  - plugin: line_of_sight" : "") + lossy_tail, "", 200);
     if (with_walls) text.insert(text.find("  BEHAVIORS:"), walls);
     const WorldConfig world = parse_world(text, "threads.yaml", {});
@@ -337,6 +397,8 @@ TEST(ChannelRuns, EveryEventIsTheSameOnOneAndThreeThreads) {
     EXPECT_NE(std::find_if(one.begin(), one.end(), [](const std::string& l) { return l.find("'packet error'") != std::string::npos; }),
               one.end());
     EXPECT_NE(std::find_if(one.begin(), one.end(), [](const std::string& l) { return l.find("'random loss'") != std::string::npos; }),
+              one.end());
+    EXPECT_NE(std::find_if(one.begin(), one.end(), [](const std::string& l) { return l.find("'scheduled loss'") != std::string::npos; }),
               one.end());
     ASSERT_EQ(three.size(), one.size());
     for (std::size_t k = 0; k < one.size(); ++k) ASSERT_EQ(three[k], one[k]) << "event " << k;

@@ -20,8 +20,8 @@
 //     p_bad_good: 0.2
 //
 // Reproducibility: two draws per message and link (the move, then the loss) from
-// ascari::LinkRandom with this stage's seed, whatever the state or the probabilities, so a
-// link's realisation depends only on the SEED and on how many messages it carried.
+// ascari::LinkRandom with this stage's seed, so a link's realisation depends only on the SEED
+// and on the messages its sender sent, whatever the other agents send.
 #include <ascari/filter_module.hpp>
 
 #include <cstdint>
@@ -53,7 +53,7 @@ public:
 
   void init(const ascari::ChannelSetup& setup) override {
     change(setup.parameters);
-    random_ = ascari::LinkRandom(setup.seed, setup.agents);
+    random_ = ascari::LinkRandom(setup.seed);
   }
   // Links keep their state (good or bad) across a change.
   void change(const ascari::Parameters& changed) override {
@@ -65,7 +65,7 @@ public:
 
   void forward(const ascari::MessageInfo& message, ascari::AgentId receiver, ascari::Verdict& verdict) override {
     bool& bad = bad_[(static_cast<std::uint64_t>(message.sender) << 32) | receiver];
-    const double move = random_.uniform(message.sender, receiver), loss = random_.uniform(message.sender, receiver);
+    const auto [move, loss] = random_.uniforms<2>(message, receiver);
     bad = bad ? !(move < parameters_.p_bad_good) : move < parameters_.p_good_bad;
     if (loss < (bad ? parameters_.loss_bad : parameters_.loss_good))
       verdict.drop(bad ? "burst loss (bad state)" : "burst loss (good state)");

@@ -17,9 +17,9 @@
 // jitter, two messages on one link may arrive in the other order (a later one can draw a
 // shorter delay): jitter reorders messages; without jitter order is kept.
 //
-// Reproducibility: the draws come from ascari::LinkRandom (this stage's seed, one stream per
-// link), so a pair's delay does not depend on other links' traffic. With jitter 0 nothing is
-// drawn.
+// Reproducibility: the draws come from ascari::LinkRandom (this stage's seed, one draw per
+// message and link), so a pair's delay does not depend on other agents' traffic. With jitter 0
+// nothing is drawn.
 #include <ascari/filter_module.hpp>
 
 #include <algorithm>
@@ -60,21 +60,21 @@ public:
 
   void init(const ascari::ChannelSetup& setup) override {
     change(setup.parameters);
-    random_ = ascari::LinkRandom(setup.seed, setup.agents);
+    random_ = ascari::LinkRandom(setup.seed);
   }
   void change(const ascari::Parameters& changed) override {
     parameters_.mean = non_negative_seconds(changed, "mean", parameters_.mean);
     parameters_.jitter = non_negative_seconds(changed, "jitter", parameters_.jitter);
   }
 
-  // Draws from per-sender rows made in init(), parameters only read.
+  // LinkRandom keeps nothing between draws, and the parameters are only read.
   bool concurrent_senders() const override { return true; }
   void forward(const ascari::MessageInfo& message, ascari::AgentId receiver, ascari::Verdict& verdict) override {
     if (parameters_.jitter == 0.0) {
       verdict.delay(parameters_.mean);
       return;
     }
-    const double u = random_.uniform(message.sender, receiver, -parameters_.jitter, parameters_.jitter);
+    const double u = random_.uniform_in(message, receiver, -parameters_.jitter, parameters_.jitter);
     verdict.delay(std::max(0.0, parameters_.mean + u));
   }
 

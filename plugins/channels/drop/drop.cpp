@@ -11,9 +11,9 @@
 //     probability: 0.25
 //
 // Reproducibility: the draws come from ascari::LinkRandom seeded with this stage's own seed
-// (derived from the world's SEED and the stage's place in the chain), one stream per link
-// (sender, receiver). The n-th message on a link is lost or not whatever the other links
-// carry, the thread count or the process layout. Change SEED for another realisation.
+// (derived from the world's SEED and the stage's place in the chain), one per message and
+// link (sender, receiver). A sender's n-th message is lost on a link or not whatever the other
+// agents send, the thread count or the process layout. Change SEED for another realisation.
 #include <ascari/filter_module.hpp>
 
 #include <string>
@@ -38,19 +38,17 @@ public:
 
   void init(const ascari::ChannelSetup& setup) override {
     change(setup.parameters);
-    random_ = ascari::LinkRandom(setup.seed, setup.agents);
+    random_ = ascari::LinkRandom(setup.seed);
   }
   void change(const ascari::Parameters& changed) override {
     parameters_.probability = changed.number_in("probability", parameters_.probability, 0.0, 1.0);
   }
 
-  // Draws from per-sender rows made in init(), parameters only read.
+  // LinkRandom keeps nothing between draws, and the parameters are only read.
   bool concurrent_senders() const override { return true; }
   void forward(const ascari::MessageInfo& message, ascari::AgentId receiver, ascari::Verdict& verdict) override {
     if (parameters_.probability <= 0.0) return;
-    // Always draw (also for probability 1) so that a link's stream position is simply the
-    // number of messages that reached this stage on it.
-    if (random_.uniform(message.sender, receiver) < parameters_.probability) verdict.drop("random loss");
+    if (random_.uniform(message, receiver) < parameters_.probability) verdict.drop("random loss");
   }
 
 private:

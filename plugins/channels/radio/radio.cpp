@@ -28,12 +28,10 @@
 // Example: COMMUNICATION: [{plugin: radio, exponent: 3, shadowing: 6}]
 //          COMMUNICATION: [{plugin: line_of_sight, wall_loss: 10}, {plugin: radio}]   # walls weaken
 //
-// Every parameter can change during a run (a `schedule` stage's `set`); links keep their
-// random streams.
+// Every parameter can change during a run (a `schedule` stage's `set`).
 //
 // Reproducibility: three uniform draws per message and link (two for the shadowing, by
-// Box-Muller, one for the error) from ascari::LinkRandom with this stage's seed, whatever the
-// outcome.
+// Box-Muller, one for the error) from ascari::LinkRandom with this stage's seed.
 #include <ascari/filter_module.hpp>
 
 #include <array>
@@ -83,10 +81,10 @@ public:
 
   void init(const ascari::ChannelSetup& setup) override {
     change(setup.parameters);
-    random_ = ascari::LinkRandom(setup.seed, setup.agents);
+    random_ = ascari::LinkRandom(setup.seed);
   }
   // Takes the parameters given over the current ones (the defaults, from init()), all or
-  // none: a bad value fails and leaves the stage as it was. Links keep their random streams.
+  // none: a bad value fails and leaves the stage as it was.
   void change(const ascari::Parameters& changed) override {
     constexpr double any = 1e6;  // dB and dBm values beyond any radio
     RadioParameters r = parameters_;
@@ -116,11 +114,10 @@ public:
   // Only the positions: which links pass depends on each message's draw and size.
   void updateFilter(const ascari::AgentStates& states, ascari::FilterTable&) override { agents_ = states.agents; }
 
-  // Draws from per-sender rows made in init(), parameters only read.
+  // LinkRandom keeps nothing between draws, and the parameters are only read.
   bool concurrent_senders() const override { return true; }
   void forward(const ascari::MessageInfo& message, ascari::AgentId receiver, ascari::Verdict& verdict) override {
-    // Always three draws, so that a link's stream position is simply its number of messages.
-    const auto [u1, u2, u3] = random_.uniforms<3>(message.sender, receiver);
+    const auto [u1, u2, u3] = random_.uniforms<3>(message, receiver);
     if (message.sender >= agents_.size() || receiver >= agents_.size()) return;
     const ascari::AgentView &s = agents_[message.sender], &r = agents_[receiver];
     // Not std::hypot: several times slower, and positions in metres neither overflow nor underflow.

@@ -29,7 +29,8 @@
 //
 // Times are compared with the step's time for cuts and the message's sending time for losses
 // and parameter changes.
-// Reproducibility: one draw per pair from ascari::LinkRandom whenever a loss event holds.
+// Reproducibility: for each loss event that holds, the message's draw on the link for that event
+// (the k-th event's is LinkRandom's k-th), with this stage's seed.
 #include <ascari/filter_module.hpp>
 
 #include <algorithm>
@@ -97,12 +98,16 @@ public:
     }
   }
 
+  // forward() only reads the events, and LinkRandom keeps nothing between draws.
+  bool concurrent_senders() const override { return true; }
   void forward(const ascari::MessageInfo& message, ascari::AgentId receiver, ascari::Verdict& verdict) override {
-    for (const Event& e : events_)
-      if (e.groups.empty() && e.holds(message.sent_at) && random_.uniform(message.sender, receiver) < e.loss) {
+    for (std::size_t k = 0; k < events_.size(); ++k) {
+      const Event& e = events_[k];
+      if (e.groups.empty() && e.holds(message.sent_at) && random_.uniform(message, receiver, static_cast<std::uint32_t>(k)) < e.loss) {
         verdict.drop("scheduled loss");
         return;
       }
+    }
   }
 
 private:

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <ascari/link_random.hpp>
+#include <ascari/message_info.hpp>
 #include <ascari/plugin.hpp>
 #include <ascari/value.hpp>
 
@@ -43,7 +44,8 @@ struct Wall {
   double x1 = 0, y1 = 0, x2 = 0, y2 = 0;
 };
 
-// A read-only snapshot of the world for channels.
+// A read-only snapshot of the world for channels. Its spans stay valid until the stage's next
+// updateFilter(), so a stage may keep them for receive() and forward().
 struct AgentStates {
   double time = 0;
   std::uint64_t step = 0;
@@ -181,18 +183,6 @@ private:
   bool sharing_ = false;
 };
 
-// One message passing through the chain.
-struct MessageInfo {
-  std::uint64_t id = 0;  // unique within the run, in sending order
-  AgentId sender = 0;
-  bool broadcast = true;
-  std::string_view topic;
-  std::string_view type_name;
-  std::span<const std::uint8_t> bytes;  // the serialized message
-  double sent_at = 0;
-  std::uint64_t sent_step = 0;
-};
-
 // What a stage decides for a message (in receive) or a message and one receiver (in forward).
 //
 // Besides dropping and delaying, stages pass a signal along the chain, per message and
@@ -287,7 +277,7 @@ public:
   // Whether receive() and forward() may be called on several threads at once for messages of
   // different senders (one sender's messages still come one after the other, in order, on one
   // thread at a time). Say so only when those calls touch nothing that another sender's would:
-  // read-only state, per-sender rows made before the step (LinkRandom sized for the agents).
+  // read-only state, LinkRandom's draws, per-sender rows made before the step.
   // When every stage of a chain says so, the server spreads a step's senders over its threads;
   // the results are the same whatever the thread count. Asked at every step, after change().
   virtual bool concurrent_senders() const { return false; }

@@ -19,7 +19,7 @@ public:
     range_ = setup.parameters.get("range", 50.0);
     exponent_ = setup.parameters.get("exponent", 2.0);
     if (!(range_ > 0)) setup.parameters.find("range")->fail("range must be positive");
-    random_ = ascari::LinkRandom(setup.seed, setup.agents);  // a row per sender: see concurrent_senders()
+    random_ = ascari::LinkRandom(setup.seed);
   }
 
   // Only states are seen here: remember the positions for forward().
@@ -28,14 +28,14 @@ public:
     for (std::size_t i = 0; i < states.agents.size(); ++i) positions_[i] = {states.agents[i].x, states.agents[i].y};
   }
 
-  // forward() reads the positions and draws from the sender's own row: senders may run at once.
+  // forward() only reads the positions, and LinkRandom keeps nothing: senders may run at once.
   bool concurrent_senders() const override { return true; }
 
   void forward(const ascari::MessageInfo& message, ascari::AgentId receiver, ascari::Verdict& verdict) override {
     const auto [xs, ys] = positions_[message.sender];
     const auto [xr, yr] = positions_[receiver];
     const double loss = std::pow(std::min(1.0, std::hypot(xs - xr, ys - yr) / range_), exponent_);
-    if (random_.uniform(message.sender, receiver) < loss) verdict.drop("faded");
+    if (random_.uniform(message, receiver) < loss) verdict.drop("faded");
   }
 
 private:
