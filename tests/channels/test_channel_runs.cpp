@@ -49,6 +49,21 @@ WORLD:
 )" + communication;
 }
 
+// Unicycle bots (behaviour `bot`): the AGENTS entries and the COMMUNICATION chain given.
+std::string bot_world(const std::string& seed, const std::string& agents, const std::string& communication) {
+  return R"(
+WORLD:
+  TIME_STEP: 0.01
+  SEED: )" + seed + R"(
+  BEHAVIORS:
+  - name: bot
+    states: [x, y, theta]
+    control_commands: [v, w]
+    DYNAMIC_MAP: {x: 'v*cos(theta)', y: 'v*sin(theta)', theta: 'w'}
+  AGENTS:
+)" + agents + "  COMMUNICATION:\n" + communication;
+}
+
 // For each sender, how many others are within its radius (range's default area: sender).
 std::vector<std::uint64_t> neighbours(const Engine& engine) {
   const StateDatabase& db = engine.database();
@@ -165,21 +180,9 @@ TEST(ChannelRuns, ASeedChangesTheDropsButNotTheAccounting) {
 // the way to whom. The stages draw per message of the sender, not per message of the run.
 TEST(ChannelRuns, ALinksLossesDoNotChangeWhenOtherAgentsSendMore) {
   const auto first_agents_events = [](bool chatter) {
-    std::string yaml = R"(
-WORLD:
-  TIME_STEP: 0.01
-  SEED: 5
-  BEHAVIORS:
-  - name: bot
-    states: [x, y, theta]
-    control_commands: [v, w]
-    DYNAMIC_MAP: {x: 'v*cos(theta)', y: 'v*sin(theta)', theta: 'w'}
-  AGENTS:
-  - {agent: a, COUNT: 4, BEHAVIOR: bot, CONTROLLER: beacon, INITIAL: {x: '3*i', y: 0, theta: 0}, period: 0.02}
-)";
-    if (chatter) yaml += "  - {agent: c, COUNT: 6, BEHAVIOR: bot, CONTROLLER: beacon, INITIAL: {x: 'i', y: 2, theta: 0}, period: 0.01}\n";
-    yaml += R"(  COMMUNICATION:
-  - plugin: radio
+    std::string agents = "  - {agent: a, COUNT: 4, BEHAVIOR: bot, CONTROLLER: beacon, INITIAL: {x: '3*i', y: 0, theta: 0}, period: 0.02}\n";
+    if (chatter) agents += "  - {agent: c, COUNT: 6, BEHAVIOR: bot, CONTROLLER: beacon, INITIAL: {x: 'i', y: 2, theta: 0}, period: 0.01}\n";
+    const std::string yaml = bot_world("5", agents, R"(  - plugin: radio
     exponent: 3.5
     shadowing: 6
     noise_floor: -80
@@ -191,7 +194,7 @@ WORLD:
   - plugin: delay
     mean: 0.02
     jitter: 0.02
-)";
+)");
     const WorldConfig world = parse_world(yaml, "chatter.yaml", {});
     PluginLoader p = plugins();
     Engine engine(world, p, 2);
@@ -493,25 +496,15 @@ TEST(ChannelRuns, MessageEventsAccountForEveryMessageAndPair) {
 // schedule: a partition between two teams holds over its window only, and a scheduled loss
 // of 1 stops every delivery from its start.
 TEST(ChannelRuns, ScheduledCutsAndLossesHoldOverTheirWindows) {
-  const std::string yaml = R"(
-WORLD:
-  TIME_STEP: 0.01
-  SEED: 3
-  BEHAVIORS:
-  - name: bot
-    states: [x, y, theta]
-    control_commands: [v, w]
-    DYNAMIC_MAP: {x: 'v*cos(theta)', y: 'v*sin(theta)', theta: 'w'}
-  AGENTS:
-  - {agent: a, COUNT: 3, BEHAVIOR: bot, CONTROLLER: beacon, INITIAL: {x: 'i', y: 0, theta: 0}, period: 0.05}
+  const std::string yaml = bot_world("3", R"(  - {agent: a, COUNT: 3, BEHAVIOR: bot, CONTROLLER: beacon, INITIAL: {x: 'i', y: 0, theta: 0}, period: 0.05}
   - {agent: b, COUNT: 3, BEHAVIOR: bot, CONTROLLER: beacon, INITIAL: {x: 'i', y: 1, theta: 0}, period: 0.05}
   - {agent: c, BEHAVIOR: bot, CONTROLLER: beacon, INITIAL: {x: 0, y: 2, theta: 0}, period: 0.05}
-  COMMUNICATION:
-  - plugin: schedule
+)",
+                                     R"(  - plugin: schedule
     events:
     - {from: 0.5, until: 1.0, cut: [['a_*'], ['b_*']]}
     - {from: 1.5, loss: 1}
-)";
+)");
   const WorldConfig world = parse_world(yaml, "schedule.yaml", {});
   PluginLoader p = plugins();
   Engine engine(world, p, 1);
