@@ -350,6 +350,9 @@ TEST(ChannelRuns, EveryEventIsTheSameOnOneAndThreeThreads) {
     sensitivity: -75
   - plugin: drop
     probability: 0.2
+  - plugin: burst_loss
+    p_good_bad: 0.05
+    p_bad_good: 0.5
   - plugin: delay
     mean: 0.03
     jitter: 0.02
@@ -364,7 +367,7 @@ TEST(ChannelRuns, EveryEventIsTheSameOnOneAndThreeThreads) {
 )";
   std::uint64_t without_walls = 0;  // deliveries
   for (const bool with_walls : {false, true}) {
-    SCOPED_TRACE(with_walls ? "[range, line_of_sight, radio, drop, delay, schedule], walls" : "[range, radio, drop, delay, schedule]");
+    SCOPED_TRACE(with_walls ? "[range, line_of_sight, radio, drop, burst_loss, delay, schedule], walls" : "[range, radio, drop, burst_loss, delay, schedule]");
     std::string text = beacon_world(std::string("  - plugin: range") + (with_walls ? "\n  - plugin: line_of_sight" : "") + lossy_tail, "", 200);
     if (with_walls) text.insert(text.find("  BEHAVIORS:"), walls);
     const WorldConfig world = parse_world(text, "threads.yaml", {});
@@ -401,8 +404,9 @@ TEST(ChannelRuns, EveryEventIsTheSameOnOneAndThreeThreads) {
               one.end());
     EXPECT_NE(std::find_if(one.begin(), one.end(), [](const std::string& l) { return l.find("'random loss'") != std::string::npos; }),
               one.end());
-    EXPECT_NE(std::find_if(one.begin(), one.end(), [](const std::string& l) { return l.find("'scheduled loss'") != std::string::npos; }),
-              one.end());
+    for (const char* reason : {"'scheduled loss'", "'burst loss (bad state)'"})
+      EXPECT_NE(std::find_if(one.begin(), one.end(), [&](const std::string& l) { return l.find(reason) != std::string::npos; }), one.end())
+          << reason;
     ASSERT_EQ(three.size(), one.size());
     for (std::size_t k = 0; k < one.size(); ++k) ASSERT_EQ(three[k], one[k]) << "event " << k;
     if (!with_walls) {

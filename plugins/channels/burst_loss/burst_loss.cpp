@@ -24,8 +24,9 @@
 // and on the messages its sender sent, whatever the other agents send.
 #include <ascari/filter_module.hpp>
 
+#include <algorithm>
 #include <cstdint>
-#include <unordered_map>
+#include <vector>
 
 namespace {
 
@@ -54,6 +55,7 @@ public:
   void init(const ascari::ChannelSetup& setup) override {
     change(setup.parameters);
     random_ = ascari::LinkRandom(setup.seed);
+    rows_.resize(setup.agents);
   }
   // Links keep their state (good or bad) across a change.
   void change(const ascari::Parameters& changed) override {
@@ -63,8 +65,10 @@ public:
     parameters_.loss_bad = changed.number_in("loss_bad", parameters_.loss_bad, 0.0, 1.0);
   }
 
+  // A sender's calls touch only its own row, made in init() for every agent of the world.
+  bool concurrent_senders() const override { return true; }
   void forward(const ascari::MessageInfo& message, ascari::AgentId receiver, ascari::Verdict& verdict) override {
-    bool& bad = bad_[(static_cast<std::uint64_t>(message.sender) << 32) | receiver];
+    bool& bad = link(message.sender, receiver).bad;
     const auto [move, loss] = random_.uniforms<2>(message, receiver);
     bad = bad ? !(move < parameters_.p_bad_good) : move < parameters_.p_good_bad;
     if (loss < (bad ? parameters_.loss_bad : parameters_.loss_good))
@@ -72,9 +76,27 @@ public:
   }
 
 private:
+  struct Link {
+    ascari::AgentId receiver;
+    bool bad = false;
+  };
+
+  // The link's entry in its sender's row, made good on the link's first message. A row made
+  // here (a sender beyond the world's agents) is made on one thread only, as a stage driven
+  // without the server's threads is.
+  Link& link(ascari::AgentId sender, ascari::AgentId receiver) {
+    if (sender >= rows_.size()) rows_.resize(static_cast<std::size_t>(sender) + 1);
+    std::vector<Link>& row = rows_[sender];
+    auto at = std::lower_bound(row.begin(), row.end(), receiver, [](const Link& l, ascari::AgentId r) { return l.receiver < r; });
+    if (at == row.end() || at->receiver != receiver) at = row.insert(at, Link{receiver});
+    return *at;
+  }
+
   BurstParameters parameters_;
   ascari::LinkRandom random_;
-  std::unordered_map<std::uint64_t, bool> bad_;  // per link: in the bad state
+  // Per sender, its links' states sorted by receiver: a broadcast's receivers come in
+  // ascending order, so its look-ups stay in one short row.
+  std::vector<std::vector<Link>> rows_;
 };
 
 }  // namespace
