@@ -64,6 +64,10 @@ WORLD:
 )" + agents + "  COMMUNICATION:\n" + communication;
 }
 
+bool some_line_has(const std::vector<std::string>& lines, const std::string& text) {
+  return std::any_of(lines.begin(), lines.end(), [&](const std::string& l) { return l.find(text) != std::string::npos; });
+}
+
 // For each sender, how many others are within its radius (range's default area: sender).
 std::vector<std::uint64_t> neighbours(const Engine& engine) {
   const StateDatabase& db = engine.database();
@@ -213,9 +217,7 @@ TEST(ChannelRuns, ALinksLossesDoNotChangeWhenOtherAgentsSendMore) {
   const std::vector<std::string> quiet = first_agents_events(false), busy = first_agents_events(true);
   ASSERT_GT(quiet.size(), 500u);
   for (const char* reason : {"'packet error'", "'random loss'", "'burst loss (bad state)'"})
-    EXPECT_NE(std::find_if(quiet.begin(), quiet.end(), [&](const std::string& l) { return l.find(reason) != std::string::npos; }),
-              quiet.end())
-        << reason;
+    EXPECT_TRUE(some_line_has(quiet, reason)) << reason;
   ASSERT_EQ(busy.size(), quiet.size());
   for (std::size_t k = 0; k < quiet.size(); ++k) ASSERT_EQ(busy[k], quiet[k]) << "event " << k;
 }
@@ -400,13 +402,8 @@ TEST(ChannelRuns, EveryEventIsTheSameOnOneAndThreeThreads) {
     const auto [one, delivered] = events_of(1);
     const auto [three, delivered_on_three] = events_of(3);
     ASSERT_GT(one.size(), 10000u);  // 200 senders a step, each heard by tens
-    EXPECT_NE(std::find_if(one.begin(), one.end(), [](const std::string& l) { return l.find("'packet error'") != std::string::npos; }),
-              one.end());
-    EXPECT_NE(std::find_if(one.begin(), one.end(), [](const std::string& l) { return l.find("'random loss'") != std::string::npos; }),
-              one.end());
-    for (const char* reason : {"'scheduled loss'", "'burst loss (bad state)'"})
-      EXPECT_NE(std::find_if(one.begin(), one.end(), [&](const std::string& l) { return l.find(reason) != std::string::npos; }), one.end())
-          << reason;
+    for (const char* reason : {"'packet error'", "'random loss'", "'scheduled loss'", "'burst loss (bad state)'"})
+      EXPECT_TRUE(some_line_has(one, reason)) << reason;
     ASSERT_EQ(three.size(), one.size());
     for (std::size_t k = 0; k < one.size(); ++k) ASSERT_EQ(three[k], one[k]) << "event " << k;
     if (!with_walls) {
