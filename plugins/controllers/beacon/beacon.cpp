@@ -121,15 +121,12 @@ public:
     broadcast_ = ascari::Periodic(parameters.period, parameters.offset);
     receiver_.emplace(agent, parameters.topic);
     sender_.emplace(agent, parameters.topic);
-    next_counter_.reserve(8);  // now, next to the rest of this agent in memory
+    more_senders_.reserve(8);  // now, next to the rest of this agent in memory
     message_.padding.assign(parameters.payload, 0xa5);
     reset();
   }
 
   void control(ascari::ControlStep& step) override {
-    // The table of senders asked for now, while the port hands out the messages: with 10,000
-    // agents it is a cache miss, for which the first look-up would otherwise wait.
-    __builtin_prefetch(next_counter_.data());
     receiver_->receive([this](const ascari::Message<BeaconMessage>& m) {
       ++heard_;
       std::uint64_t& expected = expected_counter(m.sender_id);
@@ -149,7 +146,7 @@ public:
     }
     if (sent_out_ != absent) step.command(ascari::CommandId{sent_out_}, static_cast<double>(sent_));
     if (heard_out_ != absent) step.command(ascari::CommandId{heard_out_}, static_cast<double>(heard_));
-    if (heard_from_out_ != absent) step.command(ascari::CommandId{heard_from_out_}, static_cast<double>(next_counter_.size()));
+    if (heard_from_out_ != absent) step.command(ascari::CommandId{heard_from_out_}, static_cast<double>(senders_heard_));
     if (gaps_out_ != absent) step.command(ascari::CommandId{gaps_out_}, static_cast<double>(gaps_));
     // Until the next broadcast only a message changes anything here.
     step.idle_until(broadcast_.next());
@@ -158,7 +155,9 @@ public:
   void reset() override {
     broadcast_.reset();
     sent_ = heard_ = gaps_ = 0;
-    next_counter_.clear();
+    near_count_ = 0;
+    senders_heard_ = 0;
+    more_senders_.clear();
   }
 
   // Nothing to report and nothing to free by hand: the counters are in the commands.
@@ -174,26 +173,73 @@ private:
   }
   static double nan() { return std::numeric_limits<double>::quiet_NaN(); }
 
-  // The counter expected next from a sender, 0 for one not heard before. A vector sorted by
-  // sender id: an agent hears from a handful of neighbours, and a hash map's scattered nodes
-  // were most of this law's cost with 10,000 agents (a cache miss per message).
+  // The counter expected next from a sender, 0 for one not heard before. The senders heard
+  // last are kept in the object itself, among the lines the engine asks for ahead, the latest
+  // first: an agent hears from a handful of neighbours at a time, and a table in the heap was a
+  // cache miss that the first look-up of a step waited for (a tenth of a 10,000-agent step).
+  // A sender that leaves them writes its counter into a vector sorted by id, where it stays
+  // (stale while the sender is among the near ones again): only a new neighbour, or one come
+  // back, reads the vector, and no step moves its entries but to add a sender.
   std::uint64_t& expected_counter(std::uint32_t sender) {
-    const auto it = std::lower_bound(next_counter_.begin(), next_counter_.end(), sender,
-                                     [](const std::pair<std::uint32_t, std::uint64_t>& e, std::uint32_t id) { return e.first < id; });
-    if (it != next_counter_.end() && it->first == sender) return it->second;
-    return next_counter_.insert(it, {sender, 0})->second;
+    std::uint32_t i = 0;
+    while (i < near_count_ && near_ids_[i] != sender) ++i;
+    std::uint64_t counter = 0;
+    if (i < near_count_) {
+      counter = near_counters_[i];
+    } else {
+      const auto it = in_more(sender);
+      if (it != more_senders_.end() && it->first == sender) {
+        counter = it->second;
+      } else {
+        ++senders_heard_;
+      }
+      if (near_count_ < near_capacity) {
+        ++near_count_;
+      } else {
+        --i;  // the sender heard least lately leaves the near ones
+        keep_in_more(near_ids_[i], near_counters_[i]);
+      }
+    }
+    near_ids_[i] = sender;
+    near_counters_[i] = counter;
+    // Brought to the front in swaps, which stay instructions: as a copy, the compiler makes
+    // it a call to memmove, costlier than moving these few bytes.
+    for (; i > 0; --i) {
+      std::swap(near_ids_[i], near_ids_[i - 1]);
+      std::swap(near_counters_[i], near_counters_[i - 1]);
+    }
+    return near_counters_[0];
+  }
+  using SenderCounter = std::pair<std::uint32_t, std::uint64_t>;  // (sender id, counter expected next)
+  std::vector<SenderCounter>::iterator in_more(std::uint32_t sender) {
+    return std::lower_bound(more_senders_.begin(), more_senders_.end(), sender,
+                            [](const SenderCounter& e, std::uint32_t id) { return e.first < id; });
+  }
+  void keep_in_more(std::uint32_t sender, std::uint64_t counter) {
+    const auto it = in_more(sender);
+    if (it != more_senders_.end() && it->first == sender) {
+      it->second = counter;
+    } else {
+      more_senders_.insert(it, {sender, counter});
+    }
   }
 
-  // What control() reads at every step, in its first 184 bytes (docs/writing-a-control-law.md),
-  // up to the receiving end of the topic, apart from the sending end (read at one step in ten),
-  // whose topic name, which receive() reads only to report an error, comes after them.
+  // What control() reads at every step, in its first 192 bytes, the lines the engine asks for
+  // ahead (docs/writing-a-control-law.md): up to the first 16 bytes of the receiving end of the
+  // topic, whose topic name, which receive() reads only to report an error, comes after them.
+  // The sending end (read at one step in ten) is after that.
+  static constexpr std::uint32_t near_capacity = 6;
   ascari::Periodic broadcast_;
   std::uint32_t v_ = absent, w_ = absent;
   std::uint32_t sent_out_ = absent, heard_out_ = absent, heard_from_out_ = absent, gaps_out_ = absent;
+  std::uint32_t near_count_ = 0;
+  std::uint32_t near_ids_[near_capacity] = {};  // the senders heard last, the latest first
+  std::uint64_t near_counters_[near_capacity] = {};  // the counter expected next from each
   std::uint64_t sent_ = 0, heard_ = 0, gaps_ = 0;
-  std::vector<std::pair<std::uint32_t, std::uint64_t>> next_counter_;  // (sender id, counter expected next), by id
   double v_value_ = 0, w_value_ = 0;  // the constant commands
   std::optional<ascari::Receiver<BeaconMessage>> receiver_;
+  std::vector<SenderCounter> more_senders_;  // the senders that left the near ones, by id
+  std::uint64_t senders_heard_ = 0;
   // Read only when messages go, in two lines: the sender's topic name, which send() does not
   // read, last.
   BeaconMessage message_;
