@@ -103,7 +103,7 @@ public:
   void send_to(const std::vector<std::string>& agents, const T& message) { send_to(std::span<const std::string>(agents), message); }
   void send_to(std::span<const std::string> agents, const T& message) {
     // An archive as fresh for each message: its tables must not span messages.
-    detail::ByteOutputArchive& archive = detail::next_archive<detail::ByteOutputArchive>();
+    detail::ByteOutputArchive& archive = detail::next_archive(detail::this_threads_archive<detail::ByteOutputArchive>());
     archive(message);
     port_->send(id_, agents, archive.written());
   }
@@ -140,7 +140,8 @@ public:
     }
     if (received_.empty() && !set_aside_.empty()) received_.swap(set_aside_);
     received_.resize(incoming.size());
-    for (std::size_t i = 0; i < incoming.size(); ++i) decode(incoming[i], received_[i]);
+    auto& archive = detail::this_threads_archive<detail::ByteInputArchive>();
+    for (std::size_t i = 0; i < incoming.size(); ++i) decode(incoming[i], received_[i], archive);
     return received_;
   }
 
@@ -155,21 +156,22 @@ public:
     const std::span<const IncomingMessage> incoming = port_->take(id_);
     if (incoming.empty()) return;
     Message<T> m;
+    auto& archive = detail::this_threads_archive<detail::ByteInputArchive>();
     for (const IncomingMessage& in : incoming) {
-      decode(in, m);
+      decode(in, m, archive);
       on_message(std::as_const(m));
     }
   }
   const std::string& topic() const { return topic_; }
 
 private:
-  void decode(const IncomingMessage& in, Message<T>& m) const {
+  void decode(const IncomingMessage& in, Message<T>& m, std::optional<detail::ByteInputArchive>& kept) const {
     m.sender.assign(in.sender_name);
     m.sender_id = in.sender;
     m.sent_at = in.sent_at;
     m.delivered_at = in.delivered_at;
     static_cast<Reception&>(m) = in.reception;
-    detail::ByteInputArchive& archive = detail::next_archive<detail::ByteInputArchive>(in.bytes);  // as fresh, like the sender's
+    detail::ByteInputArchive& archive = detail::next_archive(kept, in.bytes);  // as fresh, like the sender's
     try {
       archive(m.data);
     } catch (const cereal::Exception& e) {

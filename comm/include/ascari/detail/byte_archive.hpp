@@ -126,19 +126,27 @@ void prologue(Archive& archive, const T&) {
   if constexpr (leaves_state<T, Archive>()) archive.mark_state_left();
 }
 
-// This thread's archive for the next message: building and destroying cereal's tables for
-// each message cost about 200 instructions, more than reading a small message, and the output
-// archive's buffer stays in the cache from one agent's message to the next. A fresh one after
-// an archive that was left state (or a message that failed part-way through one).
-template <class Archive, class... Target>
-Archive& next_archive(Target&&... target) {
+// This thread's archive of a kind, kept for the next message: building and destroying cereal's
+// tables for each message cost about 200 instructions, more than reading a small message, and
+// the output archive's buffer stays in the cache from one agent's message to the next. Looked up
+// once for a batch of messages: each look-up of a thread_local in a plugin is a call, and not
+// inlined, so that the compiler keeps the address rather than looking it up again at each use.
+template <class Archive>
+[[gnu::noinline]] std::optional<Archive>& this_threads_archive() {
   thread_local std::optional<Archive> archive;
-  if (archive && archive->clean()) {
-    archive->restart(target...);
+  return archive;
+}
+
+// The archive for the next message, as a fresh one: the one kept, unless it was left state (or
+// a message failed part-way through it).
+template <class Archive, class... Target>
+Archive& next_archive(std::optional<Archive>& kept, Target&&... target) {
+  if (kept && kept->clean()) {
+    kept->restart(target...);
   } else {
-    archive.emplace(target...);
+    kept.emplace(target...);
   }
-  return *archive;
+  return *kept;
 }
 
 // The glue cereal/archives/binary.hpp gives its binary archives, found by argument-dependent
