@@ -303,6 +303,46 @@ TEST(ChannelRuns, IdealIsLikeNoChain) {
   for (double from : r.heard_from) EXPECT_EQ(from, 9.0);
 }
 
+// What each beacon counts (messages heard, distinct senders, gaps in a sender's counters),
+// against the same counts made from the delivery events, with beacons driving circles among
+// more neighbours than the six whose counters a beacon keeps in its object: senders leave
+// those six and come back, new ones are met, and losses make gaps.
+TEST(ChannelRuns, BeaconsCountWhatTheEventsSayTheyHeard) {
+  const WorldConfig world =
+      parse_world(beacon_world("  - plugin: range\n  - plugin: drop\n    probability: 0.2\n", "    v: 1\n    w: '0.3 + 0.2*sin(i)'\n", 60),
+                  "counts.yaml", {});
+  PluginLoader p = plugins();
+  Engine engine(world, p, 2);
+  engine.keep_message_events(true);
+  const std::size_t n = engine.database().size();
+  std::map<std::uint64_t, std::uint64_t> counter_of;  // message -> its sender's counter
+  std::vector<std::uint64_t> sent(n, 0), heard(n, 0), gaps(n, 0);
+  std::vector<std::map<AgentId, std::uint64_t>> expected(n);  // receiver -> sender -> counter expected next
+  for (int k = 0; k < 1500; ++k) {
+    engine.step();
+    for (const MessageEvent& e : engine.message_events()) {
+      if (e.kind == MessageEvent::Kind::sent) counter_of[e.message] = sent[e.sender]++;
+      if (e.kind != MessageEvent::Kind::delivered) continue;
+      const std::uint64_t counter = counter_of.at(e.message);
+      std::uint64_t& next = expected[e.receiver][e.sender];  // 0 for a sender not heard before
+      gaps[e.receiver] += counter != next;
+      next = counter + 1;
+      ++heard[e.receiver];
+    }
+  }
+  std::size_t more_than_six = 0;
+  std::uint64_t all_gaps = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_EQ(command(engine, i, beacon_heard), static_cast<double>(heard[i])) << "agent " << i;
+    EXPECT_EQ(command(engine, i, beacon_heard_from), static_cast<double>(expected[i].size())) << "agent " << i;
+    EXPECT_EQ(command(engine, i, beacon_gaps), static_cast<double>(gaps[i])) << "agent " << i;
+    more_than_six += expected[i].size() > 6;
+    all_gaps += gaps[i];
+  }
+  EXPECT_GT(more_than_six, n / 2);
+  EXPECT_GT(all_gaps, 100u);
+}
+
 TEST(ChannelRuns, ParameterErrorsInTheConfigNameTheirPlace) {
   const std::string yaml = beacon_world(R"(
   - plugin: range
