@@ -156,6 +156,8 @@ public:
     broadcast_.reset();
     sent_ = heard_ = gaps_ = 0;
     near_count_ = 0;
+    misses_ = 0;
+    crowded_for_ = 0;
     senders_heard_ = 0;
     more_senders_.clear();
   }
@@ -179,17 +181,30 @@ private:
   // cache miss that the first look-up of a step waited for (a tenth of a 10,000-agent step).
   // A sender that leaves them writes its counter into a vector sorted by id, where it stays
   // (stale while the sender is among the near ones again): only a new neighbour, or one come
-  // back, reads the vector, and no step moves its entries but to add a sender.
+  // back, reads the vector, and no step moves its entries but to add a sender. In a crowd,
+  // where more senders are heard in turn than the near ones hold, each would push another out:
+  // when most look-ups miss, the vector alone is used for the next look-ups, then the near
+  // ones are tried again (the neighbours may have changed) for a few misses.
   std::uint64_t& expected_counter(std::uint32_t sender) {
+    if (crowded_for_ > 0) {
+      if (--crowded_for_ == 0) misses_ = crowded_misses - 4 * miss_weight;
+      return in_more_or_added(sender);
+    }
     std::uint32_t i = 0;
     while (i < near_count_ && near_ids_[i] != sender) ++i;
     std::uint64_t counter = 0;
     if (i < near_count_) {
+      misses_ -= misses_ > 0;
       counter = near_counters_[i];
+    } else if (misses_ >= crowded_misses) {
+      for (std::uint32_t k = 0; k < near_count_; ++k) keep_in_more(near_ids_[k], near_counters_[k]);
+      near_count_ = 0;
+      crowded_for_ = crowded_look_ups;
+      return in_more_or_added(sender);
     } else {
-      const auto it = in_more(sender);
-      if (it != more_senders_.end() && it->first == sender) {
-        counter = it->second;
+      misses_ += miss_weight;
+      if (const SenderCounter* known = find_in_more(sender)) {
+        counter = known->second;
       } else {
         ++senders_heard_;
       }
@@ -211,12 +226,22 @@ private:
     return near_counters_[0];
   }
   using SenderCounter = std::pair<std::uint32_t, std::uint64_t>;  // (sender id, counter expected next)
-  std::vector<SenderCounter>::iterator in_more(std::uint32_t sender) {
+  std::vector<SenderCounter>::iterator position_in_more(std::uint32_t sender) {
     return std::lower_bound(more_senders_.begin(), more_senders_.end(), sender,
                             [](const SenderCounter& e, std::uint32_t id) { return e.first < id; });
   }
+  SenderCounter* find_in_more(std::uint32_t sender) {
+    const auto it = position_in_more(sender);
+    return it != more_senders_.end() && it->first == sender ? &*it : nullptr;
+  }
+  std::uint64_t& in_more_or_added(std::uint32_t sender) {
+    const auto it = position_in_more(sender);
+    if (it != more_senders_.end() && it->first == sender) return it->second;
+    ++senders_heard_;
+    return more_senders_.insert(it, {sender, 0})->second;
+  }
   void keep_in_more(std::uint32_t sender, std::uint64_t counter) {
-    const auto it = in_more(sender);
+    const auto it = position_in_more(sender);
     if (it != more_senders_.end() && it->first == sender) {
       it->second = counter;
     } else {
@@ -229,11 +254,16 @@ private:
   // topic, whose topic name, which receive() reads only to report an error, comes after them.
   // The sending end (read at one step in ten) is after that.
   static constexpr std::uint32_t near_capacity = 6;
+  // A miss counts this much, a hit takes one off: at crowded_misses (16 misses in a row, or
+  // more than a quarter of the look-ups missing for a while) the agent is in a crowd.
+  static constexpr std::uint8_t miss_weight = 3, crowded_misses = 48, crowded_look_ups = 255;
   ascari::Periodic broadcast_;
   std::uint32_t v_ = absent, w_ = absent;
   std::uint32_t sent_out_ = absent, heard_out_ = absent, heard_from_out_ = absent, gaps_out_ = absent;
   std::uint32_t near_count_ = 0;
   std::uint32_t near_ids_[near_capacity] = {};  // the senders heard last, the latest first
+  std::uint8_t misses_ = 0;  // of the near ones, lately
+  std::uint8_t crowded_for_ = 0;  // look-ups left in a crowd, with the vector alone
   std::uint64_t near_counters_[near_capacity] = {};  // the counter expected next from each
   std::uint64_t sent_ = 0, heard_ = 0, gaps_ = 0;
   double v_value_ = 0, w_value_ = 0;  // the constant commands
