@@ -90,6 +90,7 @@ std::uint32_t MailboxPort::open_topic(std::string_view topic, const TypeTag& typ
     first_type_hash_ = type.hash;
   }
   open_.push_back({id, type, {}, {}});
+  opened_ = static_cast<std::uint8_t>(std::min<std::size_t>(open_.size(), 2));
   return static_cast<std::uint32_t>(open_.size() - 1);
 }
 
@@ -132,7 +133,7 @@ void MailboxPort::accept() {
   fresh_ = {};
   fresh_taken_ = false;
   const bool all_for_the_only_topic =
-      open_.size() == 1 && (!topics_hold_ || open_[0].unread.empty()) &&
+      opened_ == 1 && (!topics_hold_ || open_[0].unread.empty()) &&
       std::all_of(inbox.messages.begin(), inbox.messages.end(), [&](const IncomingMessage& m) { return m.topic == first_topic_; });
   if (all_for_the_only_topic) {
     fresh_ = inbox;

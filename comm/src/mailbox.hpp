@@ -176,26 +176,29 @@ private:
     MessageList taken;  // returned by the last take(), alive until the next take() or accept()
   };
   void sort_into_topics(const Inbox& inbox);
-  // At every send() and take(): inline, the throw apart.
+  // At every send() and take(): inline, the throw apart. The first topic without a look at open_.
   void check_opened(std::uint32_t topic, const char* verb) const {
-    if (topic >= open_.size()) [[unlikely]]
+    if (topic == 0 ? opened_ == 0 : topic >= open_.size()) [[unlikely]]
       not_opened(topic, verb);
   }
   [[noreturn]] static void not_opened(std::uint32_t topic, const char* verb);
   void check_types(std::uint32_t topic, std::uint64_t type_hash, std::span<const IncomingMessage> messages) const;
 
+  // What the usual step reads (an agent with one topic: accept(), take() of all its mail, a
+  // send()), in the first line; open_ and the rest after it.
   Mailbox* mailbox_;
   bool holding_ = false;      // fresh_, or some topic's unread or taken, is not empty
   bool topics_hold_ = false;  // some topic's unread or taken may not be empty
   bool fresh_taken_ = false;
-  std::vector<Topic> open_;  // by the number open_topic() returned
-  // The last inbox, when all of it is for the only open topic and nothing older is unread:
-  // take() then hands it out as it is, with no copy.
-  Inbox fresh_;
+  std::uint8_t opened_ = 0;  // open_.size(), up to 2 (more than one topic)
   // The first topic's, as in open_[0], here too: the usual delivery (every message for an
   // agent's only topic) is checked without a look at open_.
   std::uint32_t first_topic_ = 0;
   std::uint64_t first_type_hash_ = 0;
+  // The last inbox, when all of it is for the only open topic and nothing older is unread:
+  // take() then hands it out as it is, with no copy.
+  Inbox fresh_;
+  std::vector<Topic> open_;  // by the number open_topic() returned
   const AgentDirectory* agents_;
   TopicDirectory* topics_;
   std::uint32_t self_;
