@@ -520,6 +520,9 @@ void MessageRouter::count_deliveries() {
                          m.bytes.size(), m.sent_step, step, -1, {}, due_[k].reception});
   }
   if (same_delay > 0) stats_.delay_steps[delay] += same_delay;
+  // Released now, while their lines are at hand (their messages' owners were moved into the
+  // inboxes): at the next step's take_due() each would be a cache miss on the serial path.
+  due_.clear();
 }
 
 void MessageRouter::fill_inboxes(std::vector<Mailbox>& mailboxes, double time) {

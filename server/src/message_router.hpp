@@ -257,7 +257,7 @@ private:
   // take at the next step, so the older one must still be there then).
   MessageList inboxes_[2];
   int filling_ = 0;
-  std::vector<Pending> due_;
+  std::vector<Pending> due_;  // the last deliver()'s, until count_deliveries() has counted them
   std::vector<std::uint32_t> first_due_;  // per agent + 1: where its messages start in due order
   std::vector<std::uint32_t> order_;      // indices into due_, receiver after receiver
   // Per delivery in due_: its receiver and message, packed, which count_deliveries() reads
