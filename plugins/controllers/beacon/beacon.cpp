@@ -183,8 +183,8 @@ private:
   // (stale while the sender is among the near ones again): only a new neighbour, or one come
   // back, reads the vector, and no step moves its entries but to add a sender. In a crowd,
   // where more senders are heard in turn than the near ones hold, each would push another out:
-  // when most look-ups miss, the vector alone is used for the next look-ups, then the near
-  // ones are tried again (the neighbours may have changed) for a few misses.
+  // when a quarter of the look-ups or more miss, the vector alone is used for the next ones,
+  // then the near ones are tried again (the neighbours may have changed) for a few misses.
   std::uint64_t& expected_counter(std::uint32_t sender) {
     if (crowded_for_ > 0) {
       if (--crowded_for_ == 0) misses_ = crowded_misses - 4 * miss_weight;
