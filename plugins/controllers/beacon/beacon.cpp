@@ -234,19 +234,22 @@ private:
     const auto it = position_in_more(sender);
     return it != more_senders_.end() && it->first == sender ? &*it : nullptr;
   }
-  std::uint64_t& in_more_or_added(std::uint32_t sender) {
+  // The sender's counter in the vector, with an entry (counter 0) made if it had none.
+  std::uint64_t& entry_in_more(std::uint32_t sender, bool& added) {
     const auto it = position_in_more(sender);
-    if (it != more_senders_.end() && it->first == sender) return it->second;
-    ++senders_heard_;
-    return more_senders_.insert(it, {sender, 0})->second;
+    added = it == more_senders_.end() || it->first != sender;
+    return added ? more_senders_.insert(it, {sender, 0})->second : it->second;
+  }
+  // A look-up in a crowd, by the vector alone: a sender not in it is a new one.
+  std::uint64_t& in_more_or_added(std::uint32_t sender) {
+    bool added = false;
+    std::uint64_t& counter = entry_in_more(sender, added);
+    senders_heard_ += added;
+    return counter;
   }
   void keep_in_more(std::uint32_t sender, std::uint64_t counter) {
-    const auto it = position_in_more(sender);
-    if (it != more_senders_.end() && it->first == sender) {
-      it->second = counter;
-    } else {
-      more_senders_.insert(it, {sender, counter});
-    }
+    bool added = false;
+    entry_in_more(sender, added) = counter;
   }
 
   // What control() reads at every step, in its first 192 bytes, the lines the engine asks for
