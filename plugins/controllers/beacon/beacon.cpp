@@ -158,6 +158,7 @@ public:
     near_count_ = 0;
     misses_ = 0;
     crowded_for_ = 0;
+    newcomers_ = 0;
     senders_heard_ = 0;
     more_senders_.clear();
   }
@@ -181,10 +182,14 @@ private:
   // cache miss that the first look-up of a step waited for (a tenth of a 10,000-agent step).
   // A sender that leaves them writes its counter into a vector sorted by id, where it stays
   // (stale while the sender is among the near ones again): only a new neighbour, or one come
-  // back, reads the vector, and no step moves its entries but to add a sender. In a crowd,
-  // where more senders are heard in turn than the near ones hold, each would push another out:
-  // when a quarter of the look-ups or more miss, the vector alone is used for the next ones,
-  // then the near ones are tried again (the neighbours may have changed) for a few misses.
+  // back, reads the vector, and no step moves its entries but to add a sender.
+  // Once the near ones are full, a sender met anew takes the last place, where the next one
+  // met anew replaces it unless it is heard again first, and only one in eight the first
+  // place: with seven or eight senders heard in turn, each taking the first place would push
+  // out the one heard next, and every look-up would miss; the one in eight lets a whole new
+  // neighbourhood in. In a crowd, where far more senders are heard in turn than the near ones
+  // hold, when half the look-ups or more miss, the vector alone is used for the next ones, then
+  // the near ones are tried again (the neighbours may have changed) for a few misses.
   std::uint64_t& expected_counter(std::uint32_t sender) {
     if (crowded_for_ > 0) {
       if (--crowded_for_ == 0) misses_ = crowded_misses - 4 * miss_weight;
@@ -213,6 +218,11 @@ private:
       } else {
         --i;  // the sender heard least lately leaves the near ones
         keep_in_more(near_ids_[i], near_counters_[i]);
+        if (++newcomers_ % 8 != 0) {
+          near_ids_[i] = sender;
+          near_counters_[i] = counter;
+          return near_counters_[i];
+        }
       }
     }
     near_ids_[i] = sender;
@@ -257,16 +267,17 @@ private:
   // topic, whose topic name, which receive() reads only to report an error, comes after them.
   // The sending end (read at one step in ten) is after that.
   static constexpr std::uint32_t near_capacity = 6;
-  // A miss counts this much, a hit takes one off: at crowded_misses (16 misses in a row, or
-  // more than a quarter of the look-ups missing for a while) the agent is in a crowd.
-  static constexpr std::uint8_t miss_weight = 3, crowded_misses = 48, crowded_look_ups = 255;
+  // A miss counts one, a hit takes one off: at crowded_misses (48 misses in a row, or more
+  // than half the look-ups missing for a while) the agent is in a crowd.
+  static constexpr std::uint8_t miss_weight = 1, crowded_misses = 48, crowded_look_ups = 255;
   ascari::Periodic broadcast_;
   std::uint32_t v_ = absent, w_ = absent;
   std::uint32_t sent_out_ = absent, heard_out_ = absent, heard_from_out_ = absent, gaps_out_ = absent;
   std::uint32_t near_count_ = 0;
-  std::uint32_t near_ids_[near_capacity] = {};  // the senders heard last, the latest first
+  std::uint32_t near_ids_[near_capacity] = {};  // the senders heard last, the latest first (but a newcomer last)
   std::uint8_t misses_ = 0;  // of the near ones, lately
   std::uint8_t crowded_for_ = 0;  // look-ups left in a crowd, with the vector alone
+  std::uint8_t newcomers_ = 0;  // senders met anew while the near ones were full, modulo 256
   std::uint64_t near_counters_[near_capacity] = {};  // the counter expected next from each
   std::uint64_t sent_ = 0, heard_ = 0, gaps_ = 0;
   double v_value_ = 0, w_value_ = 0;  // the constant commands
