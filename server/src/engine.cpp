@@ -138,7 +138,7 @@ void Engine::step() {
   const bool local_pass = !remote_ || !remote_->active();
   router_.clear_events();
   // In one pass with the control laws, the deliveries are counted beside them.
-  if (control_due) router_.deliver(mailboxes_, k, t, local_pass ? MessageRouter::Counting::later : MessageRouter::Counting::now);
+  if (control_due) router_.deliver(mailboxes_, k, t, local_pass ? MessageRouter::Counting::later : MessageRouter::Counting::now, &pool_);
   if (control_due && !world_plugins_.empty()) update_world();
   // Real agents' reports and messages in, and what was just delivered to them out.
   if (real_) real_->exchange(database_, mailboxes_, topics_, control_due);

@@ -460,7 +460,17 @@ void MessageRouter::publish(Outbox& outbox, AgentId sender, std::uint64_t sent_s
 // thousands of agents the misses overlap instead of following one another.
 constexpr std::size_t deliver_ahead = 8;
 
-void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step, double time, Counting counting) {
+void MessageRouter::DeliveryList::reset(std::size_t count) {
+  // The owners in the places to be filled are released by place(), on the filling threads.
+  for (std::size_t k = count; k < size_; ++k) owners_[k].reset();
+  if (messages_.size() < count) {
+    messages_.resize(count);
+    owners_.resize(count);
+  }
+  size_ = count;
+}
+
+void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step, double time, Counting counting, WorkerPool* pool) {
   count_deliveries();
   for (std::size_t k = 0; k < receivers_.size(); ++k) {
     if (k + deliver_ahead < receivers_.size()) __builtin_prefetch(&mailboxes[receivers_[k + deliver_ahead]], 1);
@@ -469,17 +479,19 @@ void MessageRouter::deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step,
   receivers_.clear();
   schedule_.take_due(step, due_);
   filling_ ^= 1;
-  inboxes_[filling_].clear();
-  if (due_.empty()) return;
+  if (due_.empty()) {
+    inboxes_[filling_].reset(0);
+    return;
+  }
   first_due_.assign(mailboxes.size() + 1, 0);
   receiver_of_.resize(due_.size());
   message_of_.resize(due_.size());
   for (std::size_t k = 0; k < due_.size(); ++k) {
     receiver_of_[k] = due_[k].receiver;
     message_of_[k] = due_[k].message.get();
-    ++first_due_[receiver_of_[k] + 1];
+    if (first_due_[receiver_of_[k] + 1]++ == 0) receivers_.push_back(receiver_of_[k]);
   }
-  fill_inboxes(mailboxes, time);
+  fill_inboxes(mailboxes, time, pool);
   delivered_step_ = step;
   uncounted_ = true;
   if (counting == Counting::now) count_deliveries();
@@ -525,7 +537,11 @@ void MessageRouter::count_deliveries() {
   due_.clear();
 }
 
-void MessageRouter::fill_inboxes(std::vector<Mailbox>& mailboxes, double time) {
+// Below this many messages, filling them is shorter than handing half of them to another thread
+// (1,024 take about 35 µs on one thread at 10,000 agents).
+constexpr std::size_t fill_on_threads_from = 1024;
+
+void MessageRouter::fill_inboxes(std::vector<Mailbox>& mailboxes, double time, WorkerPool* pool) {
   // Laid out receiver after receiver (a counting sort, stable: each receiver's messages keep
   // their order), so that the control pass reads them in the order it visits the agents.
   // The running sum in a local: the stores to the counts could alias it.
@@ -533,24 +549,35 @@ void MessageRouter::fill_inboxes(std::vector<Mailbox>& mailboxes, double time) {
   for (std::size_t a = 1; a <= mailboxes.size(); ++a) first_due_[a] = before += first_due_[a];
   order_.resize(due_.size());
   for (std::uint32_t k = 0; k < due_.size(); ++k) order_[first_due_[receiver_of_[k]]++] = k;
-  MessageList& list = inboxes_[filling_];
   // Room for all first: the mailboxes are handed slices of the list as it fills.
-  list.reserve(order_.size());
+  inboxes_[filling_].reset(order_.size());
+  const auto agents = static_cast<AgentId>(mailboxes.size());
+  if (!pool || pool->size() == 1 || order_.size() < fill_on_threads_from) {
+    fill_inboxes_of(mailboxes, 0, agents, time);
+    return;
+  }
+  pool->run(agents, [&](unsigned, std::size_t begin, std::size_t end) {
+    fill_inboxes_of(mailboxes, static_cast<AgentId>(begin), static_cast<AgentId>(end), time);
+  });
+}
+
+void MessageRouter::fill_inboxes_of(std::vector<Mailbox>& mailboxes, AgentId begin, AgentId end, double time) {
+  const std::size_t from = begin == 0 ? 0 : first_due_[begin - 1], to = first_due_[end - 1];
+  DeliveryList& list = inboxes_[filling_];
   const std::span<const IncomingMessage> messages = list.messages();
   const std::span<const MessageOwner> owners = list.owners();
-  std::size_t first = 0;  // the current receiver's first message
-  for (std::size_t j = 0; j < order_.size(); ++j) {
-    if (j + deliver_ahead < order_.size()) {
+  std::size_t first = from;  // the current receiver's first message
+  for (std::size_t j = from; j < to; ++j) {
+    if (j + deliver_ahead < to) {
       const std::uint32_t ahead = order_[j + deliver_ahead];
       __builtin_prefetch(&agents_->name(message_of_[ahead]->sender));  // short names are in the string itself
       __builtin_prefetch(&mailboxes[receiver_of_[ahead]], 1);  // written below once its messages are all in the list
     }
     const std::uint32_t k = order_[j];
     const AgentId receiver = receiver_of_[k];
-    list.add(incoming(*message_of_[k], time, *agents_, due_[k].reception), std::move(due_[k].message));
-    if (j + 1 < order_.size() && receiver_of_[order_[j + 1]] == receiver) continue;
+    list.place(j, incoming(*message_of_[k], time, *agents_, due_[k].reception), std::move(due_[k].message));
+    if (j + 1 < to && receiver_of_[order_[j + 1]] == receiver) continue;
     mailboxes[receiver].inbox = {messages.subspan(first, j + 1 - first), owners.subspan(first, j + 1 - first)};
-    receivers_.push_back(receiver);
     first = j + 1;
   }
 }

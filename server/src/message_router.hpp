@@ -106,7 +106,9 @@ public:
   // counts them: it reads only what deliver() kept, so it may run beside the control laws;
   // the next route() or deliver() runs it if nobody did.
   enum class Counting { now, later };
-  void deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step, double time, Counting counting = Counting::now);
+  // With a pool, the inboxes are filled on its threads, receivers spread over them.
+  void deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step, double time, Counting counting = Counting::now,
+               WorkerPool* pool = nullptr);
   void count_deliveries();
 
   const MessageStats& stats() const { return stats_; }
@@ -212,7 +214,9 @@ private:
   void evaluate(unsigned worker, std::size_t begin, std::size_t end);
   void commit_route(std::vector<Mailbox>& mailboxes);
   void update_filters(Chain& chain, const StateDatabase& database, const WorkerPool::Spread& spread);
-  void fill_inboxes(std::vector<Mailbox>& mailboxes, double time);
+  void fill_inboxes(std::vector<Mailbox>& mailboxes, double time, WorkerPool* pool);
+  // The inboxes of the receivers [begin, end), from the messages order_ lays out.
+  void fill_inboxes_of(std::vector<Mailbox>& mailboxes, AgentId begin, AgentId end, double time);
   // The stages' verdicts on one message, into `e` and `candidates`; throws what a stage threw,
   // with the stage in `stage`.
   void evaluate_one(Evaluation& e, std::vector<Candidate>& candidates, std::size_t& stage);
@@ -253,12 +257,33 @@ private:
   std::vector<AgentId> sending_;  // the step's senders, on any topic
   std::vector<Wall> walls_;  // the world's obstacles, edge by edge
   Schedule schedule_;
+  // The messages of one delivery, receiver after receiver, each set in its place by whichever
+  // thread fills that receiver's inbox. Its vectors only grow: what a step places is written
+  // once, not first made empty on one thread.
+  class DeliveryList {
+  public:
+    // Room for `count` messages, each place to be set with place(), which releases the owner it
+    // held; the owners beyond are released now.
+    void reset(std::size_t count);
+    void place(std::size_t at, const IncomingMessage& message, MessageOwner owner) {
+      messages_[at] = message;
+      owners_[at] = std::move(owner);
+    }
+    std::span<const IncomingMessage> messages() const { return {messages_.data(), size_}; }
+    std::span<const MessageOwner> owners() const { return {owners_.data(), size_}; }
+
+  private:
+    std::vector<IncomingMessage> messages_;
+    std::vector<MessageOwner> owners_;
+    std::size_t size_ = 0;
+  };
   // The inboxes of the last two deliveries, agent after agent (a port sorts what it did not
   // take at the next step, so the older one must still be there then).
-  MessageList inboxes_[2];
+  DeliveryList inboxes_[2];
   int filling_ = 0;
   std::vector<Pending> due_;  // the last deliver()'s, until count_deliveries() has counted them
-  std::vector<std::uint32_t> first_due_;  // per agent + 1: where its messages start in due order
+  // Per agent + 1: where its messages start in due order; once order_ is made, where they end.
+  std::vector<std::uint32_t> first_due_;
   std::vector<std::uint32_t> order_;      // indices into due_, receiver after receiver
   // Per delivery in due_: its receiver and message, packed, which count_deliveries() reads
   // while the control laws run; the messages are the inboxes'.
