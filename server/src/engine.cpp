@@ -174,9 +174,11 @@ void Engine::step() {
   // The paper's Figure 3: after integration, update the communication filter (from the states
   // at k + 1, which the channels see with that time) and forward what step k sent. Both it and
   // the ground truth only read the states and write what is their own: side by side, the
-  // thread done with the ground truth joining the parts of routing spread over the threads.
-  pool_.run_beside([&](const WorkerPool::Spread& spread) { router_.route(mailboxes_, database_, k, t, spread); },
-                   [&] { ground_truth_.update(database_); });
+  // thread done with sorting the positions joining the parts of routing spread over the
+  // threads, then looking at the pairs while the routing's one thread schedules the deliveries.
+  const std::function<void()> look_at_pairs = [&] { ground_truth_.look_at_pairs(database_); };
+  pool_.run_beside([&](const WorkerPool::Spread& spread) { router_.route(mailboxes_, database_, k, t, spread, &look_at_pairs); },
+                   [&] { ground_truth_.sort_positions(database_); });
   for (auto& w : world_plugins_) router_.publish(w->outbox(), w->sender(), k, t);
 }
 

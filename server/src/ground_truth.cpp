@@ -96,6 +96,11 @@ void GroundTruth::scan(Block& block, double search, double contact, std::size_t 
 }
 
 void GroundTruth::update(const StateDatabase& database, const WorkerPool::Spread& spread) {
+  sort_positions(database, spread);
+  look_at_pairs(database, spread);
+}
+
+void GroundTruth::sort_positions(const StateDatabase& database, const WorkerPool::Spread& spread) {
   if (entries_.size() < 2) return;
   const double contact = stats_.collision_distance.value_or(0);
   double search = std::max(contact, stats_.min_distance);
@@ -124,6 +129,13 @@ void GroundTruth::update(const StateDatabase& database, const WorkerPool::Spread
     for (std::size_t k = 1; k < n; ++k)
       for (std::size_t j = k; j > 0 && before(entries_[j], entries_[j - 1]); --j) std::swap(entries_[j], entries_[j - 1]);
   }
+  search_ = search;
+}
+
+void GroundTruth::look_at_pairs(const StateDatabase& database, const WorkerPool::Spread& spread) {
+  if (entries_.size() < 2) return;
+  const double search = search_, contact = stats_.collision_distance.value_or(0);
+  const std::size_t n = entries_.size();
 
   // In blocks of entries, in a fixed number whatever the threads, then taken in order: the
   // closest pair is the first closest one a one-thread scan meets.

@@ -32,6 +32,10 @@ public:
   // After each step, on the states at its end; the positions read and the pairs looked at
   // spread over the threads, with the same result as on one.
   void update(const StateDatabase& database, const WorkerPool::Spread& spread = WorkerPool::Spread::alone());
+  // update() in two halves, one after the other on the same states, for a thread that has
+  // something else to do in between: the positions sorted, then the pairs looked at.
+  void sort_positions(const StateDatabase& database, const WorkerPool::Spread& spread = WorkerPool::Spread::alone());
+  void look_at_pairs(const StateDatabase& database, const WorkerPool::Spread& spread = WorkerPool::Spread::alone());
   const GroundTruthStats& stats() const { return stats_; }
 
 private:
@@ -61,6 +65,7 @@ private:
   std::vector<std::uint32_t> tracked_;                      // agent indices with x and y
   std::vector<Entry> entries_;                              // by (strip, y), kept sorted step to step
   double strip_width_ = 0;                                  // 0: not chosen yet
+  double search_ = 0;                                       // sort_positions()' search distance, for look_at_pairs()
   std::vector<std::pair<std::uint32_t, std::uint32_t>> contacts_, contacts_before_;  // sorted pairs (a < b)
   std::vector<Block> blocks_;  // the scan's, in the entries' order
   GroundTruthStats stats_;

@@ -50,19 +50,21 @@ MessageRouter::MessageRouter(const WorldConfig& world, const StateDatabase& data
   }
 }
 
-AgentStates MessageRouter::states_now(const StateDatabase& database) {
-  for (std::size_t i = 0; i < views_.size(); ++i) {
-    AgentView& v = views_[i];
-    v.state = database.state(i);
-    const auto [x, y] = xy_[i];
-    v.x = x < v.state.size() ? v.state[x] : std::nan("");
-    v.y = y < v.state.size() ? v.state[y] : std::nan("");
-  }
+AgentStates MessageRouter::states_now(const StateDatabase& database, const WorkerPool::Spread& spread) {
+  spread(views_.size(), [&](unsigned, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      AgentView& v = views_[i];
+      v.state = database.state(i);
+      const auto [x, y] = xy_[i];
+      v.x = x < v.state.size() ? v.state[x] : std::nan("");
+      v.y = y < v.state.size() ? v.state[y] : std::nan("");
+    }
+  });
   return {database.time(), database.step(), views_, {}, walls_};
 }
 
 void MessageRouter::update_filters(Chain& chain, const StateDatabase& database, const WorkerPool::Spread& spread) {
-  AgentStates states = states_now(database);
+  AgentStates states = states_now(database, spread);
   states.senders = chain.senders;
   states.workers = spread.workers();
   for (std::size_t k = 0; k < chain.stages.size(); ++k) {
@@ -220,15 +222,16 @@ Reception MessageRouter::reception(AgentId sender, AgentId receiver, double rssi
 }
 
 void MessageRouter::route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step,
-                          double sent_at, const WorkerPool::Spread& spread) {
+                          double sent_at, const WorkerPool::Spread& spread, const std::function<void()>* beside_commit) {
   count_deliveries();
-  if (!prepare_route(mailboxes, database, sent_step, sent_at, spread)) return;
-  if (concurrent_) {
+  const bool sent = prepare_route(mailboxes, database, sent_step, sent_at, spread);
+  if (sent && concurrent_) {
     spread(sending_.size(), [this](unsigned worker, std::size_t begin, std::size_t end) { evaluate(worker, begin, end); });
-  } else {
+  } else if (sent) {
     evaluate(0, 0, sending_.size());
   }
-  commit_route(mailboxes);
+  if (beside_commit) spread.after_beside(*beside_commit);
+  if (sent) commit_route(mailboxes);
 }
 
 bool MessageRouter::prepare_route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step,

@@ -15,6 +15,7 @@
 #include "worker_pool.hpp"
 
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <span>
@@ -93,11 +94,13 @@ public:
   // senders are spread over the threads of `spread` where the stages allow it; everything is
   // counted, traced and scheduled in sending order after, so the result does not depend on the
   // thread count.
+  // `beside_commit`, when given, is handed to spread.after_beside() once the messages have been
+  // through the stages, to run while they are counted and scheduled.
   void route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step, double sent_at,
-             const WorkerPool::Spread& spread = WorkerPool::Spread::alone());
+             const WorkerPool::Spread& spread = WorkerPool::Spread::alone(), const std::function<void()>* beside_commit = nullptr);
   // Every agent as channels see them, at the database's step (for world plugins); valid until
   // the states change.
-  AgentStates states_now(const StateDatabase& database);
+  AgentStates states_now(const StateDatabase& database, const WorkerPool::Spread& spread = WorkerPool::Spread::alone());
   // A world plugin's messages of step k (sender N + its index): to every agent, or those
   // named, readable at the next control step, past the channel chain.
   void publish(Outbox& outbox, AgentId sender, std::uint64_t sent_step, double sent_at);

@@ -119,6 +119,14 @@ void WorkerPool::Spread::operator()(std::size_t count, const Task& task) const {
   pool_->spread(count, task);
 }
 
+void WorkerPool::Spread::after_beside(const std::function<void()>& job) const {
+  if (!pool_) {
+    job();
+    return;
+  }
+  pool_->after_beside_.store(&job, std::memory_order_release);
+}
+
 void WorkerPool::spread(std::size_t count, const Task& task) {
   if (phases_used_ == phases_.size()) {
     task(0, 0, count);
@@ -154,11 +162,15 @@ void WorkerPool::take_phase(Phase& p, unsigned worker) {
 
 void WorkerPool::join_phases(unsigned worker) {
   // The job's thread finishes every spread before it goes on, so once its job is done there is
-  // nothing left to join.
+  // nothing left to join but a job handed over with after_beside(), published before that.
   for (std::size_t seen = 0;;) {
     if (seen < phases_published_.load(std::memory_order_acquire)) {
       take_phase(phases_[seen++], worker);
+    } else if (worker == 1 && after_beside_.load(std::memory_order_acquire)) {
+      run_after_beside();
     } else if (job_done_.load(std::memory_order_acquire)) {
+      // Handed over after the look above, before the job was done: seen now.
+      if (worker == 1 && after_beside_.load(std::memory_order_acquire)) run_after_beside();
       return;
     } else {
       pause();
@@ -166,10 +178,23 @@ void WorkerPool::join_phases(unsigned worker) {
   }
 }
 
+void WorkerPool::run_after_beside() {
+  const std::function<void()>* job = after_beside_.exchange(nullptr, std::memory_order_acq_rel);
+  try {
+    (*job)();
+  } catch (...) {
+    after_beside_failure_ = std::current_exception();
+  }
+}
+
 void WorkerPool::run_beside(const std::function<void(const Spread&)>& first, const std::function<void()>& second) {
+  after_beside_.store(nullptr, std::memory_order_relaxed);
+  after_beside_failure_ = nullptr;
   if (threads_.empty()) {
     first(Spread(this));
     second();
+    if (after_beside_.load(std::memory_order_relaxed)) run_after_beside();
+    if (after_beside_failure_) std::rethrow_exception(after_beside_failure_);
     return;
   }
   phases_used_ = 0;
@@ -189,6 +214,7 @@ void WorkerPool::run_beside(const std::function<void(const Spread&)>& first, con
         join_phases(worker);
       },
       size(), false);
+  if (after_beside_failure_) std::rethrow_exception(after_beside_failure_);
 }
 
 void WorkerPool::work(unsigned worker) {

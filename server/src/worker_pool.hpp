@@ -41,6 +41,12 @@ public:
     // The task's worker indices are below this.
     unsigned workers() const { return pool_ ? pool_->size() : 1; }
     void operator()(std::size_t count, const Task& task) const;
+    // Hands `job` to the thread of run_beside()'s second job, which runs it once that job is
+    // done, while the caller goes on: for work that must follow the second job but need not
+    // hold up the first. `job` must live until run_beside() returns, which rethrows its
+    // exception after the other two's; not run when the second job threw. With one thread, it
+    // runs after the second job; for a caller without a pool, now. One job per run_beside().
+    void after_beside(const std::function<void()>& job) const;
 
   private:
     friend class WorkerPool;
@@ -77,6 +83,7 @@ private:
   void spread(std::size_t count, const Task& task);
   void take_phase(Phase& phase, unsigned worker);
   void join_phases(unsigned worker);
+  void run_after_beside();  // the job after_beside() handed over, its exception kept
   // [0, count) in about chunks_per_thread chunks per thread: the size of one.
   std::size_t even_chunk(std::size_t count) const;
 
@@ -94,6 +101,8 @@ private:
   std::size_t phases_used_ = 0;               // by the job's thread
   std::atomic<std::size_t> phases_published_{0};
   std::atomic<bool> job_done_{false};         // run_beside()'s first job returned or threw
+  std::atomic<const std::function<void()>*> after_beside_{nullptr};  // Spread::after_beside()'s job, until taken
+  std::exception_ptr after_beside_failure_;
 };
 
 }  // namespace ascari

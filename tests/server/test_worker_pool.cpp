@@ -1,12 +1,13 @@
 // The worker pool: every agent in exactly one chunk, the lowest failing agent's exception, a
 // job beside the chunks, and two jobs side by side on two threads (one after the other on
-// one), the first spreading work.
+// one), the first spreading work and handing a job over to the second's thread.
 #include "worker_pool.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -131,6 +132,75 @@ TEST(WorkerPool, BesideRethrowsTheFirstJobsExceptionFirst) {
       EXPECT_STREQ(e.what(), "first") << threads << " threads";
     }
     EXPECT_EQ(second_ran, threads > 1) << "on one thread the second job waits for the first";
+  }
+}
+
+// A job handed over with after_beside(): on the second job's thread, after it, while the first
+// job goes on (which waits here for it, for at most 10 s); on one thread after both; for a
+// caller without a pool, at once.
+TEST(WorkerPool, AJobHandedOverRunsAfterTheSecondWhileTheFirstGoesOn) {
+  for (unsigned threads : {2u, 3u}) {
+    WorkerPool pool(threads);
+    std::thread::id second, handed;
+    std::atomic<bool> second_done{false}, handed_done{false}, handed_after_second{false};
+    bool seen_by_first = false;
+    const std::function<void()> job = [&] {
+      handed = std::this_thread::get_id();
+      handed_after_second = second_done.load();
+      handed_done = true;
+    };
+    pool.run_beside(
+        [&](const Spread& spread) {
+          spread.after_beside(job);
+          const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+          while (!handed_done && std::chrono::steady_clock::now() < give_up) std::this_thread::yield();
+          seen_by_first = handed_done;
+        },
+        [&] {
+          second = std::this_thread::get_id();
+          second_done = true;
+        });
+    EXPECT_TRUE(seen_by_first) << threads << " threads: the first job went on while the handed one ran";
+    EXPECT_EQ(handed, second) << threads << " threads";
+    EXPECT_TRUE(handed_after_second) << threads << " threads";
+  }
+
+  WorkerPool alone(1);
+  std::vector<int> order;
+  const std::function<void()> third = [&] { order.push_back(3); };
+  alone.run_beside(
+      [&](const Spread& spread) {
+        spread.after_beside(third);
+        order.push_back(1);
+      },
+      [&] { order.push_back(2); });
+  EXPECT_EQ(order, (std::vector<int>{1, 2, 3}));
+
+  order.clear();
+  Spread::alone().after_beside(third);
+  EXPECT_EQ(order, (std::vector<int>{3}));
+}
+
+// Its exception comes after the first job's, and is rethrown when the others threw none.
+TEST(WorkerPool, AHandedOverJobsExceptionComesAfterTheFirstJobs) {
+  for (unsigned threads : {1u, 2u, 3u}) {
+    WorkerPool pool(threads);
+    const std::function<void()> job = [] { throw std::runtime_error("handed over"); };
+    for (bool first_throws : {false, true}) {
+      try {
+        pool.run_beside(
+            [&](const Spread& spread) {
+              spread.after_beside(job);
+              if (first_throws) throw std::runtime_error("first");
+            },
+            [] {});
+        FAIL() << threads << " threads";
+      } catch (const std::runtime_error& e) {
+        EXPECT_STREQ(e.what(), first_throws ? "first" : "handed over") << threads << " threads";
+      }
+    }
+    // Nothing left over for the next run.
+    EXPECT_NO_THROW(pool.run_beside([](const Spread&) {}, [] {})) << threads << " threads";
   }
 }
 
