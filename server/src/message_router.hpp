@@ -109,7 +109,8 @@ public:
   // counts them: it reads only what deliver() kept, so it may run beside the control laws;
   // the next route() or deliver() runs it if nobody did.
   enum class Counting { now, later };
-  // With a pool, the inboxes are filled on its threads, receivers spread over them.
+  // With a pool, the inboxes are filled on its threads, receivers spread over them (the pool
+  // must not be running a job already: deliver() is not one of its tasks).
   void deliver(std::vector<Mailbox>& mailboxes, std::uint64_t step, double time, Counting counting = Counting::now,
                WorkerPool* pool = nullptr);
   void count_deliveries();
