@@ -70,11 +70,6 @@ public:
     messages_.clear();
     owners_.clear();
   }
-  // Room for `count` messages: slices taken of the list stay valid while it holds no more.
-  void reserve(std::size_t count) {
-    messages_.reserve(count);
-    owners_.reserve(count);
-  }
   void swap(MessageList& other) noexcept {
     messages_.swap(other.messages_);
     owners_.swap(other.owners_);
