@@ -198,6 +198,7 @@ private:
     std::uint32_t i = 0;
     while (i < near_count_ && near_ids_[i] != sender) ++i;
     std::uint64_t counter = 0;
+    std::uint32_t place = 0;  // where the sender ends up: first, or a newcomer last
     if (i < near_count_) {
       misses_ -= misses_ > 0;
       counter = near_counters_[i];
@@ -218,22 +219,18 @@ private:
       } else {
         --i;  // the sender heard least lately leaves the near ones
         keep_in_more(near_ids_[i], near_counters_[i]);
-        if (++newcomers_ % 8 != 0) {
-          near_ids_[i] = sender;
-          near_counters_[i] = counter;
-          return near_counters_[i];
-        }
+        if (++newcomers_ % 8 != 0) place = i;
       }
     }
     near_ids_[i] = sender;
     near_counters_[i] = counter;
-    // Brought to the front in swaps, which stay instructions: as a copy, the compiler makes
-    // it a call to memmove, costlier than moving these few bytes.
-    for (; i > 0; --i) {
+    // Brought to its place in swaps, which stay instructions: as a copy, the compiler makes it
+    // a call to memmove, costlier than moving these few bytes.
+    for (; i > place; --i) {
       std::swap(near_ids_[i], near_ids_[i - 1]);
       std::swap(near_counters_[i], near_counters_[i - 1]);
     }
-    return near_counters_[0];
+    return near_counters_[place];
   }
   using SenderCounter = std::pair<std::uint32_t, std::uint64_t>;  // (sender id, counter expected next)
   std::vector<SenderCounter>::iterator position_in_more(std::uint32_t sender) {
