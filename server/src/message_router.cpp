@@ -18,7 +18,8 @@ constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
 MessageRouter::MessageRouter(const WorldConfig& world, const StateDatabase& database, const AgentDirectory& agents,
                              const TopicDirectory& topics, ChannelChains chains)
-    : world_(&world), agents_(&agents), topics_(&topics), linked_(world.linked_chain_index()), views_(database.size()) {
+    : world_(&world), agents_(&agents), topics_(&topics), linked_(world.linked_chain_index()), views_(database.size()),
+      positions_(database.size()), headings_(database.size()) {
   stats_.agents.resize(database.size());
   for (ChannelChain& c : chains.all()) {
     const std::size_t stages = c.size();
@@ -58,9 +59,11 @@ AgentStates MessageRouter::states_now(const StateDatabase& database, const Worke
       const auto [x, y] = xy_[i];
       v.x = x < v.state.size() ? v.state[x] : std::nan("");
       v.y = y < v.state.size() ? v.state[y] : std::nan("");
+      positions_[i] = {v.x, v.y};
+      headings_[i] = theta_[i] < v.state.size() ? v.state[theta_[i]] : Reception::unknown;
     }
   });
-  return {database.time(), database.step(), views_, {}, walls_};
+  return {database.time(), database.step(), views_, {}, walls_, 1, positions_};
 }
 
 void MessageRouter::update_filters(Chain& chain, const StateDatabase& database, const WorkerPool::Spread& spread) {
@@ -216,9 +219,8 @@ void MessageRouter::drop_event(const MessageInfo& message, const Candidate& c, s
 }
 
 Reception MessageRouter::reception(AgentId sender, AgentId receiver, double rssi) const {
-  const AgentView &s = views_[sender], &r = views_[receiver];
-  const std::size_t theta = theta_[receiver];
-  return {s.x - r.x, s.y - r.y, theta < r.state.size() ? r.state[theta] : Reception::unknown, rssi};
+  const Position &s = positions_[sender], &r = positions_[receiver];
+  return {s.x - r.x, s.y - r.y, headings_[receiver], rssi};
 }
 
 void MessageRouter::route(std::vector<Mailbox>& mailboxes, const StateDatabase& database, std::uint64_t sent_step,

@@ -253,6 +253,10 @@ private:
   std::vector<std::uint32_t> chain_by_topic_;  // by topic id: the index in chains_, grown as topics appear
   std::pair<std::size_t, std::size_t> running_{};  // the chain and stage called last, for errors
   std::vector<AgentView> views_;
+  // The views' x and y, and theta, packed: routing reads them for one receiver after another,
+  // and these stay in the cache where the views do not.
+  std::vector<Position> positions_;
+  std::vector<double> headings_;
   std::vector<std::pair<std::size_t, std::size_t>> xy_;  // per agent: indices of its x and y states
   // Per agent: the index of its theta state (its state's size when absent); apart from xy_, and
   // small, since routing reads it for one receiver after another.

@@ -111,7 +111,13 @@ struct World {
     views[i].y = y;
     views[i].radius = radius;
   }
-  AgentStates snapshot(std::uint64_t step = 0) const { return {static_cast<double>(step) * 0.01, step, views, everyone, {}}; }
+  // As the router makes it: the views' positions packed too.
+  AgentStates snapshot(std::uint64_t step = 0) const {
+    positions.resize(views.size());
+    for (std::size_t i = 0; i < views.size(); ++i) positions[i] = {views[i].x, views[i].y};
+    return {static_cast<double>(step) * 0.01, step, views, everyone, {}, 1, positions};
+  }
+  mutable std::vector<Position> positions;
 };
 
 bool placed(const AgentView& v) { return std::isfinite(v.x) && std::isfinite(v.y); }

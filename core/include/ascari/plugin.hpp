@@ -21,7 +21,7 @@
 #include <vector>
 
 // Bumped whenever a type that crosses the plugin boundary changes layout or meaning.
-#define ASCARI_PLUGIN_ABI_VERSION 7u
+#define ASCARI_PLUGIN_ABI_VERSION 8u
 
 namespace ascari {
 

@@ -203,7 +203,7 @@ public:
   // Builds the wall grid at the first step (obstacles are static); the senders' rows are
   // updateRows()'.
   void updateFilter(const ascari::AgentStates& states, ascari::FilterTable& /*table*/) override {
-    agents_ = states.agents;
+    positions_ = states.positions;
     blocking_ = false;
     if (states.walls.empty()) return;
     if (!built_) {
@@ -219,19 +219,19 @@ public:
   void updateRows(const ascari::AgentStates& states, std::span<const AgentId> senders, unsigned worker,
                   ascari::FilterTable& table) override {
     if (!blocking_) return;
-    const std::span<const ascari::AgentView> agents = states.agents;
+    const std::span<const ascari::Position> positions = states.positions;
     Worker& w = workers_[worker];
     for (AgentId s : senders) {
       if (!placed(s)) continue;
-      const double sx = agents[s].x, sy = agents[s].y;
+      const double sx = positions[s].x, sy = positions[s].y;
       const WallGrid::Spot from = grid_.spot(sx, sy);
       if (table.hears_everyone(s)) {
         w.visible.clear();
-        for (AgentId r = 0; r < agents.size(); ++r)
+        for (AgentId r = 0; r < positions.size(); ++r)
           if (r == s || !placed(r) ||
-              !grid_.meets(sx, sy, agents[r].x, agents[r].y, from, grid_.spot(agents[r].x, agents[r].y), w.probe, 1))
+              !grid_.meets(sx, sy, positions[r].x, positions[r].y, from, grid_.spot(positions[r].x, positions[r].y), w.probe, 1))
             w.visible.push_back(r);
-        if (w.visible.size() < agents.size()) table.restrict_to(s, w.visible);
+        if (w.visible.size() < positions.size()) table.restrict_to(s, w.visible);
         continue;
       }
       // A restricted sender's receivers are usually near it (after range): the walls of the
@@ -242,7 +242,7 @@ public:
       w.placed_receivers.clear();
       for (AgentId r : receivers)
         if (r != s && placed(r)) {
-          w.placed_receivers.push_back({r, grid_.spot(agents[r].x, agents[r].y)});
+          w.placed_receivers.push_back({r, grid_.spot(positions[r].x, positions[r].y)});
           area.cover(w.placed_receivers.back().spot);
         }
       const bool gather = area.count() <= gathered_cells;
@@ -251,7 +251,7 @@ public:
       auto next = w.placed_receivers.begin();
       for (AgentId r : receivers) {
         if (next != w.placed_receivers.end() && next->id == r) {
-          const double rx = agents[r].x, ry = agents[r].y;
+          const double rx = positions[r].x, ry = positions[r].y;
           const WallGrid::Spot& to = (next++)->spot;
           if (gather ? grid_.meets_gathered(sx, sy, rx, ry, from, to, w.probe) : grid_.meets(sx, sy, rx, ry, from, to, w.probe, 1) > 0)
             continue;
@@ -266,9 +266,9 @@ public:
   // counted in forward() with the first worker's probe, which is shared.
   bool concurrent_senders() const override { return !wall_loss_; }
   void forward(const ascari::MessageInfo& message, AgentId receiver, ascari::Verdict& verdict) override {
-    if (!wall_loss_ || !built_ || message.sender >= agents_.size() || receiver >= agents_.size()) return;
+    if (!wall_loss_ || !built_ || message.sender >= positions_.size() || receiver >= positions_.size()) return;
     if (!placed(message.sender) || !placed(receiver)) return;
-    const ascari::AgentView &s = agents_[message.sender], &r = agents_[receiver];
+    const ascari::Position &s = positions_[message.sender], &r = positions_[receiver];
     if (const std::size_t walls = grid_.meets(s.x, s.y, r.x, r.y, grid_.spot(s.x, s.y), grid_.spot(r.x, r.y), workers_[0].probe))
       verdict.attenuate(*wall_loss_ * static_cast<double>(walls));
   }
@@ -277,13 +277,13 @@ private:
   // Beyond this many cells around a sender and its receivers, each pair looks up its own.
   static constexpr std::size_t gathered_cells = 16;
 
-  bool placed(AgentId a) const { return std::isfinite(agents_[a].x) && std::isfinite(agents_[a].y); }
+  bool placed(AgentId a) const { return std::isfinite(positions_[a].x) && std::isfinite(positions_[a].y); }
 
   WallGrid grid_;
   bool built_ = false;
   std::optional<double> wall_loss_;  // dB per wall; none: walls block
   bool blocking_ = false;  // this step: walls block (there are some, and no wall_loss)
-  std::span<const ascari::AgentView> agents_;
+  std::span<const ascari::Position> positions_;
   struct PlacedReceiver {
     AgentId id;
     WallGrid::Spot spot;

@@ -112,14 +112,14 @@ public:
   }
 
   // Only the positions: which links pass depends on each message's draw and size.
-  void updateFilter(const ascari::AgentStates& states, ascari::FilterTable&) override { agents_ = states.agents; }
+  void updateFilter(const ascari::AgentStates& states, ascari::FilterTable&) override { positions_ = states.positions; }
 
   // LinkRandom keeps nothing between draws, and the parameters are only read.
   bool concurrent_senders() const override { return true; }
   void forward(const ascari::MessageInfo& message, ascari::AgentId receiver, ascari::Verdict& verdict) override {
     const auto [u1, u2, u3] = random_.uniforms<3>(message, receiver);
-    if (message.sender >= agents_.size() || receiver >= agents_.size()) return;
-    const ascari::AgentView &s = agents_[message.sender], &r = agents_[receiver];
+    if (message.sender >= positions_.size() || receiver >= positions_.size()) return;
+    const ascari::Position &s = positions_[message.sender], &r = positions_[receiver];
     // Not std::hypot: several times slower, and positions in metres neither overflow nor underflow.
     const double dx = r.x - s.x, dy = r.y - s.y, d = std::sqrt(dx * dx + dy * dy);
     if (!std::isfinite(d)) return;
@@ -194,7 +194,7 @@ private:
   static constexpr double table_low_db = -20, table_step_db = 0.05;
   std::array<double, 1001> log_pass_per_bit_{};
   ascari::LinkRandom random_;
-  std::span<const ascari::AgentView> agents_;
+  std::span<const ascari::Position> positions_;
 };
 
 }  // namespace

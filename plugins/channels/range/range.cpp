@@ -75,7 +75,14 @@ inline bool within(double ax, double ay, double bx, double by, double r) {
 }
 
 // Finite x and y: the agent has a place in the grid.
-inline bool placeable(const ascari::AgentView& v) { return std::isfinite(v.x) && std::isfinite(v.y); }
+inline bool placeable(const ascari::Position& p) { return std::isfinite(p.x) && std::isfinite(p.y); }
+
+// What the grid reads of every agent, instead of its 72-byte view: the snapshot's packed
+// positions, and the radii, which stay the same from step to step.
+struct Places {
+  std::span<const ascari::Position> points;  // by agent
+  std::vector<double> radii;                 // by agent: COMMUNICATION_AREA's R, copied when the agents change
+};
 
 // A uniform grid over the placed agents, kept from one update to the next: the agents of a
 // cell are contiguous in `entries_`, with their positions and radii, so that a scan reads
@@ -100,22 +107,23 @@ public:
     start_.reserve(8 * agents + 8);
   }
 
-  // This update's states; at least one agent placeable. `cell` > 0 is the smallest cell size
+  // This update's places; at least one agent placeable. `cell` > 0 is the smallest cell size
   // wanted (the grid may take a larger one for its box).
-  void update(std::span<const ascari::AgentView> agents, double cell) {
-    if (agents.size() != cell_of_.size() || cell != wanted_cell_) return build(agents, cell);
+  void update(const Places& places, double cell) {
+    if (places.points.size() != cell_of_.size() || cell != wanted_cell_) return build(places, cell);
     moves_.clear();
     std::size_t outside = 0;
     // In locals: the stores to the entries could alias the members, which would then be read
     // again for every agent.
     const double columns = nx_, rows = ny_, x0 = x0_, y0 = y0_;
     const std::uint32_t parked = parking();
-    for (AgentId a = 0; a < agents.size(); ++a) {
-      const ascari::AgentView& v = agents[a];
+    const std::size_t n = places.points.size();
+    for (AgentId a = 0; a < n; ++a) {
+      const ascari::Position& v = places.points[a];
       Entry& e = entries_[slot_of_[a]];
       e.x = v.x;
       e.y = v.y;
-      e.radius = v.radius;
+      e.radius = places.radii[a];
       const double cx = coordinate(v.x, x0), cy = coordinate(v.y, y0);
       std::uint32_t c = parked;
       if (cx >= 0 && cx < columns && cy >= 0 && cy < rows) {  // the usual case; false for NaN and infinities
@@ -127,13 +135,13 @@ public:
       if (c != cell_of_[a]) moves_.push_back({a, c});
     }
     // Agents outside the cells crowd the border cells: about one more per border cell at most.
-    if (outside > nx_ + ny_) return build(agents, cell);
+    if (outside > nx_ + ny_) return build(places, cell);
     // Laying out costs a few times more per agent than a move per entry shifted or boundary
     // moved (the shifts are memmoves).
     std::size_t work = 0;
     for (const Move& m : moves_) {
       work += move_cost(m);
-      if (work > 4 * agents.size()) return build(agents, cell);
+      if (work > 4 * n) return build(places, cell);
       move(m);
     }
   }
@@ -172,11 +180,12 @@ private:
   };
 
   // Lays the grid out over the placed agents' bounding box, with cells of at least `cell`.
-  void build(std::span<const ascari::AgentView> agents, double cell) {
+  void build(const Places& places, double cell) {
+    const std::span<const ascari::Position> agents = places.points;
     wanted_cell_ = cell;
     double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
     std::size_t placed = 0;
-    for (const ascari::AgentView& v : agents) {
+    for (const ascari::Position& v : agents) {
       if (!placeable(v)) continue;
       ++placed;
       x0 = std::min(x0, v.x);
@@ -205,15 +214,15 @@ private:
     slot_of_.resize(agents.size());
     entries_.resize(agents.size());
     for (AgentId a = 0; a < agents.size(); ++a) {
-      const ascari::AgentView& v = agents[a];
+      const ascari::Position& v = agents[a];
       cell_of_[a] = placeable(v) ? cell_at(v.x, v.y) : parking();
       ++start_[cell_of_[a] + 1];
     }
     for (std::size_t c = 0; c <= parking(); ++c) start_[c + 1] += start_[c];
     for (AgentId a = 0; a < agents.size(); ++a) {
-      const ascari::AgentView& v = agents[a];
+      const ascari::Position& v = agents[a];
       slot_of_[a] = start_[cell_of_[a]]++;
-      entries_[slot_of_[a]] = Entry{v.x, v.y, v.radius, a};
+      entries_[slot_of_[a]] = Entry{v.x, v.y, places.radii[a], a};
     }
     for (std::size_t c = parking() + 1; c > 0; --c) start_[c] = start_[c - 1];
     start_[0] = 0;
@@ -325,11 +334,10 @@ public:
     const std::size_t n = agents.size();
     restricting_ = false;
     reserve(n);
-    classify(agents);
+    classify(states);
     if (placed_.empty()) return;  // nobody can be placed: nobody is restricted
     if (unbounded_.size() == placed_.size()) return;  // no finite circle: nobody is restricted
-    const double cell = cell_size(agents);
-    grid_.update(agents, cell);
+    grid_.update(places_, cell_size());
     const Area area = parameters_.area;
     const bool inverted = area == Area::receiver || area == Area::either || (area == Area::both && !unbounded_.empty());
     if (inverted) invert(n);
@@ -347,7 +355,7 @@ public:
     const std::size_t n = states.agents.size();
     Scratch& w = scratch_[worker];
     for (AgentId s : senders) {
-      if (s >= n || !placeable(states.agents[s])) continue;  // not in the grid: not restricted
+      if (s >= n || !placeable(places_.points[s])) continue;  // not in the grid: not restricted
       const Grid::Entry& e = grid_.entry(s);
       const bool bounded = std::isfinite(e.radius);
       switch (parameters_.area) {
@@ -380,6 +388,7 @@ private:
   void reserve(std::size_t n) {
     if (n <= reserved_) return;
     reserved_ = n;
+    places_.radii.reserve(n);
     placed_.reserve(n);
     unplaced_.reserve(n);
     unbounded_.reserve(n);
@@ -394,15 +403,22 @@ private:
 
   // placed_: finite x and y; unplaced_: the rest; unbounded_: placed with infinite radius;
   // global_: unplaced_ and unbounded_ merged (those every placed sender reaches in receiver terms).
-  void classify(std::span<const ascari::AgentView> agents) {
+  // A radius is the config's, the same at every step: read from the views only when the
+  // agents change.
+  void classify(const ascari::AgentStates& states) {
+    const std::span<const ascari::AgentView> agents = states.agents;
     placed_.clear();
     unplaced_.clear();
     unbounded_.clear();
+    places_.points = states.positions;
+    if (places_.radii.size() != agents.size()) {
+      places_.radii.resize(agents.size());
+      for (AgentId a = 0; a < agents.size(); ++a) places_.radii[a] = agents[a].radius;
+    }
     for (AgentId a = 0; a < agents.size(); ++a) {
-      const ascari::AgentView& v = agents[a];
-      if (placeable(v)) {
+      if (placeable(places_.points[a])) {
         placed_.push_back(a);
-        if (!std::isfinite(v.radius)) unbounded_.push_back(a);
+        if (!std::isfinite(places_.radii[a])) unbounded_.push_back(a);
       } else {
         unplaced_.push_back(a);
       }
@@ -413,16 +429,16 @@ private:
   // The median finite radius of the placed agents (the grid adjusts it to its box). Radii
   // come from the config, so it changes only when the placed agents do; any cell size gives
   // the same result, only slower.
-  double cell_size(std::span<const ascari::AgentView> agents) {
+  double cell_size() {
     if (placed_ == cell_placed_) return cell_;
     cell_placed_ = placed_;
-    cell_ = median_radius(agents);
+    cell_ = median_radius();
     return cell_;
   }
-  double median_radius(std::span<const ascari::AgentView> agents) {
+  double median_radius() {
     radii_.clear();
     for (AgentId a : placed_)
-      if (std::isfinite(agents[a].radius)) radii_.push_back(agents[a].radius);
+      if (std::isfinite(places_.radii[a])) radii_.push_back(places_.radii[a]);
     if (radii_.empty()) return 1.0;
     const auto mid = radii_.begin() + static_cast<std::ptrdiff_t>(radii_.size() / 2);
     std::nth_element(radii_.begin(), mid, radii_.end());
@@ -505,6 +521,7 @@ private:
   };
 
   RangeParameters parameters_;
+  Places places_;  // this update's
   Grid grid_;
   std::size_t reserved_ = 0;
   std::vector<AgentId> placed_, unplaced_, unbounded_, global_;

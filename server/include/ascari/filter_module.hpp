@@ -35,13 +35,18 @@ struct AgentView {
   const std::vector<std::string>* state_names = nullptr;
   double x = std::numeric_limits<double>::quiet_NaN();  // the states named x and y, NaN when absent
   double y = std::numeric_limits<double>::quiet_NaN();
-  double radius = std::numeric_limits<double>::infinity();  // COMMUNICATION_AREA circle(R)
+  double radius = std::numeric_limits<double>::infinity();  // COMMUNICATION_AREA circle(R); the same at every step of a run
   const Parameters* parameters = nullptr;                   // the agent's entry in the config
 };
 
 // One straight piece of a static obstacle (the world's OBSTACLES: polygon edges and walls).
 struct Wall {
   double x1 = 0, y1 = 0, x2 = 0, y2 = 0;
+};
+
+// An agent's position as channels see it: AgentView's x and y.
+struct Position {
+  double x = std::numeric_limits<double>::quiet_NaN(), y = std::numeric_limits<double>::quiet_NaN();
 };
 
 // A read-only snapshot of the world for channels. Its spans stay valid until the stage's next
@@ -57,6 +62,9 @@ struct AgentStates {
   // How many threads may call FilterModule::updateRows() at once this step (its `worker` is
   // below this): a stage sizes its scratch per worker from it in updateFilter().
   unsigned workers = 1;
+  // Every agent's x and y again, packed (agents[i].x and .y are positions[i]): 16 bytes per
+  // agent instead of a 72-byte view, for a stage that reads everyone's position at every step.
+  std::span<const Position> positions;
 };
 
 // Who may hear whom this step, per sender: everyone (the default) or a sorted list. A stage
