@@ -881,6 +881,19 @@ TEST(Radio, EveryParameterCanChange) {
   EXPECT_LT(radio_losses(*radio, 20, 20, 2000).lost, 1.0);
 }
 
+// The standard normal quantile, independently of the stage's: Newton's method on
+// Phi(z) = erfc(-z / sqrt 2) / 2, in the lower tail (where erfc is accurate) and mirrored.
+double normal_quantile_by_newton(double p) {
+  if (p > 0.5) return -normal_quantile_by_newton(1 - p);
+  double z = -std::sqrt(-2 * std::log(p));  // below the quantile: Newton then rises to it
+  for (int k = 0; k < 100; ++k) {
+    const double step = (0.5 * std::erfc(-z / std::sqrt(2.0)) - p) / (std::exp(-z * z / 2) / std::sqrt(2 * 3.141592653589793));
+    z -= step;
+    if (std::abs(step) <= 1e-15 * std::max(1.0, std::abs(z))) break;
+  }
+  return z;
+}
+
 void each_decision_is_the_formulas(bool qpsk) {
   SCOPED_TRACE(qpsk ? "qpsk" : "bpsk");
   const std::uint64_t seed = 11;
@@ -897,34 +910,41 @@ void each_decision_is_the_formulas(bool qpsk) {
   table.reset(n);
   update(*radio, w.snapshot(), table);
   const std::vector<std::uint8_t> payload(5000, 0);
-  std::size_t lost = 0, pairs = 0;
+  std::size_t lost = 0, pairs = 0, at_a_boundary = 0;
   for (std::uint64_t k = 0; k < 3000; ++k) {
     const AgentId s = static_cast<AgentId>(dice() % n);
     const std::size_t bytes = dice() % 2 ? dice() % 60 : dice() % 5001;
     const MessageInfo m{k, s, true, "t", "T", std::span(payload.data(), bytes), 0.0, 0, k};
     for (AgentId r = 0; r < n; ++r) {
       if (r == s || dice() % 3) continue;
-      const auto [u1, u2, u3] = random.uniforms<3>(m, r);
+      // The shadowing from the first draw (0 counts as the smallest draw above it), the error
+      // from the second.
+      const auto [u1, u2] = random.uniforms<2>(m, r);
       const double dx = w.views[r].x - w.views[s].x, dy = w.views[r].y - w.views[s].y, d = std::sqrt(dx * dx + dy * dy);
-      const double power = -40 - 10.0 * 3 * std::log10(std::max(d, 1.0)) -
-                           5 * std::sqrt(-2.0 * std::log1p(-u1)) * std::cos(2.0 * 3.141592653589793 * u2);
+      const double power = -40 - 10.0 * 3 * std::log10(std::max(d, 1.0)) - 5 * normal_quantile_by_newton(std::max(u1, 0x1.0p-53));
       const double snr = std::pow(10.0, (power + 90) / 10.0);
       const double ber = 0.5 * std::erfc(std::sqrt(qpsk ? snr / 2 : snr));
       const double per = -std::expm1(8.0 * (static_cast<double>(bytes) + 16) * std::log1p(-ber));
-      const char* expected = power < -97 ? "below sensitivity" : u3 < per ? "packet error" : "";
+      const char* expected = power < -97 ? "below sensitivity" : u2 < per ? "packet error" : "";
       Verdict v;
       radio->forward(m, r, v);
-      ASSERT_EQ(v.rssi(), power) << k << ": " << s << " -> " << r;
+      // The formula's, to rounding: each side computes it in its own way.
+      ASSERT_NEAR(v.rssi(), power, 1e-9) << k << ": " << s << " -> " << r;
+      ++pairs;
+      if (std::abs(power + 97) < 1e-9 || std::abs(u2 - per) <= 1e-9 * per) {  // a decision rounding may turn
+        ++at_a_boundary;
+        continue;
+      }
       ASSERT_EQ(v.reason(), expected) << k << ": " << s << " -> " << r << ", " << bytes << " bytes";
       lost += v.dropped();
-      ++pairs;
     }
   }
   EXPECT_GT(lost, pairs / 10);
   EXPECT_LT(lost, pairs * 9 / 10);
+  EXPECT_LT(at_a_boundary, pairs / 1000);
 }
 
-// Decision by decision, the radio follows its documented formula with its three draws per
+// Decision by decision, the radio follows its documented formula with its two draws per
 // message and link (LinkRandom with the stage's seed), over distances from 0 to beyond the
 // sensitivity and sizes from 0 to 5000 bytes: clean links, noisy links, lost links. (It
 // settles most decisions without computing the packet error rate: never otherwise.)

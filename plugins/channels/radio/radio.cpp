@@ -30,10 +30,11 @@
 //
 // Every parameter can change during a run (a `schedule` stage's `set`).
 //
-// Reproducibility: three uniform draws per message and link (two for the shadowing, by
-// Box-Muller, one for the error) from ascari::LinkRandom with this stage's seed.
+// Reproducibility: two uniform draws per message and link (one for the shadowing, by the
+// normal quantile, one for the error) from ascari::LinkRandom with this stage's seed.
 #include <ascari/filter_module.hpp>
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
@@ -45,6 +46,38 @@
 namespace {
 
 enum class Modulation { bpsk, qpsk };
+
+// The standard normal quantile at p in (0, 1): Wichura's algorithm AS 241 (PPND16, Applied
+// Statistics 37(3), 1988), accurate to about 1e-16. Within 0.425 of 1/2 (85% of the draws) a
+// rational function, without a call to libm: one draw for the shadowing and no logarithm or
+// cosine, where Box-Muller takes two draws and three calls.
+double normal_quantile(double p) {
+  const double q = p - 0.5;
+  if (std::abs(q) <= 0.425) {
+    const double r = 0.180625 - q * q;
+    return q *
+           (((((((r * 2509.0809287301226727 + 33430.575583588128105) * r + 67265.770927008700853) * r + 45921.953931549871457) * r +
+               13731.693765509461125) * r + 1971.5909503065514427) * r + 133.14166789178437745) * r + 3.387132872796366608) /
+           (((((((r * 5226.495278852854561 + 28729.085735721942674) * r + 39307.89580009271061) * r + 21213.794301586595867) * r +
+               5394.1960214247511077) * r + 687.1870074920579083) * r + 42.313330701600911252) * r + 1.0);
+  }
+  double r = std::sqrt(-std::log(q < 0 ? p : 1.0 - p));
+  double z = 0;
+  if (r <= 5.0) {
+    r -= 1.6;
+    z = (((((((r * 7.7454501427834140764e-4 + 0.0227238449892691845833) * r + 0.24178072517745061177) * r + 1.27045825245236838258) * r +
+           3.64784832476320460504) * r + 5.7694972214606914055) * r + 4.6303378461565452959) * r + 1.42343711074968357734) /
+        (((((((r * 1.05075007164441684324e-9 + 5.475938084995344946e-4) * r + 0.0151986665636164571966) * r + 0.14810397642748007459) * r +
+           0.68976733498510000455) * r + 1.6763848301838038494) * r + 2.05319162663775882187) * r + 1.0);
+  } else {
+    r -= 5.0;
+    z = (((((((r * 2.01033439929228813265e-7 + 2.71155556874348757815e-5) * r + 0.0012426609473880784386) * r + 0.026532189526576123093) * r +
+           0.29656057182850489123) * r + 1.7848265399172913358) * r + 5.4637849111641143699) * r + 6.6579046435011037772) /
+        (((((((r * 2.04426310338993978564e-15 + 1.4215117583164458887e-7) * r + 1.8463183175100546818e-5) * r + 7.868691311456132591e-4) * r +
+           0.0148753612908506148525) * r + 0.13692988092273580531) * r + 0.59983220655588793769) * r + 1.0);
+  }
+  return q < 0 ? -z : z;
+}
 
 struct RadioParameters {
   double tx_power = 0;
@@ -117,14 +150,15 @@ public:
   // LinkRandom keeps nothing between draws, and the parameters are only read.
   bool concurrent_senders() const override { return true; }
   void forward(const ascari::MessageInfo& message, ascari::AgentId receiver, ascari::Verdict& verdict) override {
-    const auto [u1, u2, u3] = random_.uniforms<3>(message, receiver);
+    const auto [u1, u2] = random_.uniforms<2>(message, receiver);
     if (message.sender >= positions_.size() || receiver >= positions_.size()) return;
     const ascari::Position &s = positions_[message.sender], &r = positions_[receiver];
-    // Not std::hypot: several times slower, and positions in metres neither overflow nor underflow.
-    const double dx = r.x - s.x, dy = r.y - s.y, d = std::sqrt(dx * dx + dy * dy);
-    if (!std::isfinite(d)) return;
-    const double shadow = parameters_.shadowing * std::sqrt(-2.0 * std::log1p(-u1)) * std::cos(2.0 * std::numbers::pi * u2);
-    const double power = received_power(d) - shadow - verdict.attenuation();
+    // Squared: positions in metres neither overflow nor underflow, and the logarithm needs no root.
+    const double dx = r.x - s.x, dy = r.y - s.y, d2 = dx * dx + dy * dy;
+    if (!std::isfinite(d2)) return;
+    // A draw of 0 as the smallest above it: the quantile of 0 is -infinity.
+    const double shadow = parameters_.shadowing * normal_quantile(std::max(u1, 0x1.0p-53));
+    const double power = received_power(d2) - shadow - verdict.attenuation();
     verdict.set_rssi(power);
     if (power < parameters_.sensitivity) {
       verdict.drop("below sensitivity");
@@ -132,16 +166,18 @@ public:
     }
     const double snr_db = power - parameters_.noise_floor;
     const std::size_t bytes = message.bytes.size();
-    // Above the clean SNR the packet error rate is below 2^-53 and u3, a multiple of 2^-53,
+    // Above the clean SNR the packet error rate is below 2^-53 and u2, a multiple of 2^-53,
     // is below it only when it is 0: then the rate need not be computed.
-    if (snr_db >= clean_snr_db_[static_cast<std::size_t>(std::bit_width(bytes))] && u3 != 0) return;
-    if (packet_error(snr_db, bytes, u3)) verdict.drop("packet error");
+    if (snr_db >= clean_snr_db_[static_cast<std::size_t>(std::bit_width(bytes))] && u2 != 0) return;
+    if (packet_error(snr_db, bytes, u2)) verdict.drop("packet error");
   }
 
 private:
-  double received_power(double d) const {
+  // At distance sqrt(d2).
+  double received_power(double d2) const {
     const RadioParameters& r = parameters_;
-    return r.tx_power - r.reference_loss - 10.0 * r.exponent * std::log10(std::max(d, r.reference_distance) / r.reference_distance);
+    const double d0_squared = r.reference_distance * r.reference_distance;
+    return r.tx_power - r.reference_loss - 5.0 * r.exponent * std::log10(std::max(d2, d0_squared) / d0_squared);
   }
   double bit_error_rate(double snr_db) const {
     const double snr = std::pow(10.0, snr_db / 10.0);
