@@ -371,6 +371,28 @@ TEST(Messaging, AReceiverLearnsTheOffsetHeadingAndRssiTheSameInThreadsAndProcess
   }
 }
 
+// What channels read packed, AgentStates::positions, is every view's x and y, NaN for an agent
+// without them, at every step.
+TEST(Messaging, TheChannelsSnapshotPacksEveryViewsPosition) {
+  const WorldConfig world = parse_world(reception_world(), "reception.yaml", {});
+  PluginLoader plugins({ASCARI_TEST_PLUGIN_DIR, ASCARI_PLUGIN_DIR});
+  StateDatabase database(world);
+  const AgentDirectory directory(world.sender_names);
+  TopicDirectory topics;
+  MessageRouter router(world, database, directory, topics, ChannelChains(world, plugins));
+  for (int step = 0; step < 2; ++step) {
+    database.state(0)[0] += 1.5;  // a moves
+    const AgentStates states = router.states_now(database);
+    ASSERT_EQ(states.positions.size(), states.agents.size());
+    for (std::size_t i = 0; i < states.agents.size(); ++i) {
+      EXPECT_TRUE(same(states.positions[i].x, states.agents[i].x)) << i;
+      EXPECT_TRUE(same(states.positions[i].y, states.agents[i].y)) << i;
+    }
+    EXPECT_EQ(states.positions[0].x, 3 + 1.5 * (step + 1));
+    EXPECT_TRUE(std::isnan(states.positions[3].x) && std::isnan(states.positions[3].y)) << "u has no x, y";
+  }
+}
+
 // deliver() may leave its deliveries to count_deliveries() (the engine counts them beside the
 // control laws); if nobody counts them, the next route() does. The statistics are the same
 // whichever way, and nothing is counted twice.
