@@ -437,11 +437,18 @@ void MessageRouter::commit_one(const Evaluation& e, std::span<const Candidate> c
       for (const Candidate& c : candidates)
         if (!c.alive && !c.filtered && c.dropped_by == k) drop_event(info, c, chain.first_stage + k);
   }
+  // The step's list asked for once per run of receivers due together (usually all of them).
+  std::vector<Pending>* due = nullptr;
+  std::uint64_t due_in = 0;
   for (const Candidate& c : candidates) {
     if (!c.alive) continue;
-    schedule_.at(routing_step_ + c.due_in).emplace_back(c.receiver, stored, info.id, c.link);
-    ++stats_.in_flight;
+    if (!due || c.due_in != due_in) {
+      due = &schedule_.at(routing_step_ + c.due_in);
+      due_in = c.due_in;
+    }
+    due->emplace_back(c.receiver, stored, info.id, c.link);
   }
+  stats_.in_flight += candidates.size() - e.dropped;
 }
 
 void MessageRouter::publish(Outbox& outbox, AgentId sender, std::uint64_t sent_step, double sent_at) {
