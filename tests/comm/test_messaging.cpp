@@ -290,17 +290,27 @@ Heard fake_agent_process(const std::string& config, const std::vector<std::strin
   return heard;
 }
 
+// The router of the reception world, with what it is made from.
+struct ReceptionRouter {
+  const WorldConfig world = parse_world(reception_world(), "reception.yaml", {});
+  PluginLoader plugins{{ASCARI_TEST_PLUGIN_DIR, ASCARI_PLUGIN_DIR}};
+  StateDatabase database{world};
+  const AgentDirectory directory{world.sender_names};
+  TopicDirectory topics;
+  MessageRouter router{world, database, directory, topics, ChannelChains(world, plugins)};
+};
+
 }  // namespace
 
 // The router's side and the receiver's, agents as threads and as processes, at known
 // positions: the same values, exactly, down to the control law's Message<T>.
 TEST(Messaging, AReceiverLearnsTheOffsetHeadingAndRssiTheSameInThreadsAndProcesses) {
-  const WorldConfig world = parse_world(reception_world(), "reception.yaml", {});
-  PluginLoader plugins({ASCARI_TEST_PLUGIN_DIR, ASCARI_PLUGIN_DIR});
-  StateDatabase database(world);
-  const AgentDirectory directory(world.sender_names);
-  TopicDirectory topics;
-  MessageRouter router(world, database, directory, topics, ChannelChains(world, plugins));
+  ReceptionRouter r;
+  const WorldConfig& world = r.world;
+  StateDatabase& database = r.database;
+  const AgentDirectory& directory = r.directory;
+  TopicDirectory& topics = r.topics;
+  MessageRouter& router = r.router;
   const std::size_t n = database.size();
   std::vector<Mailbox> mailboxes(n);
   std::vector<std::unique_ptr<MailboxPort>> ports;
@@ -374,15 +384,10 @@ TEST(Messaging, AReceiverLearnsTheOffsetHeadingAndRssiTheSameInThreadsAndProcess
 // What channels read packed, AgentStates::positions, is every view's x and y, NaN for an agent
 // without them, at every step.
 TEST(Messaging, TheChannelsSnapshotPacksEveryViewsPosition) {
-  const WorldConfig world = parse_world(reception_world(), "reception.yaml", {});
-  PluginLoader plugins({ASCARI_TEST_PLUGIN_DIR, ASCARI_PLUGIN_DIR});
-  StateDatabase database(world);
-  const AgentDirectory directory(world.sender_names);
-  TopicDirectory topics;
-  MessageRouter router(world, database, directory, topics, ChannelChains(world, plugins));
+  ReceptionRouter r;
   for (int step = 0; step < 2; ++step) {
-    database.state(0)[0] += 1.5;  // a moves
-    const AgentStates states = router.states_now(database);
+    r.database.state(0)[0] += 1.5;  // a moves
+    const AgentStates states = r.router.states_now(r.database);
     ASSERT_EQ(states.positions.size(), states.agents.size());
     for (std::size_t i = 0; i < states.agents.size(); ++i) {
       EXPECT_TRUE(same(states.positions[i].x, states.agents[i].x)) << i;
