@@ -75,7 +75,7 @@ inline bool within(double ax, double ay, double bx, double by, double r) {
 }
 
 // Finite x and y: the agent has a place in the grid.
-inline bool placeable(const ascari::Position& p) { return std::isfinite(p.x) && std::isfinite(p.y); }
+inline bool placeable(const ascari::Position& p) { return std::isfinite(p.x) & std::isfinite(p.y); }
 
 // What the grid reads of every agent, instead of its 72-byte view: the snapshot's packed
 // positions, and the radii, which stay the same from step to step.
@@ -389,6 +389,7 @@ private:
     if (n <= reserved_) return;
     reserved_ = n;
     places_.radii.reserve(n);
+    was_placed_.reserve(n);
     placed_.reserve(n);
     unplaced_.reserve(n);
     unbounded_.reserve(n);
@@ -404,19 +405,26 @@ private:
   // placed_: finite x and y; unplaced_: the rest; unbounded_: placed with infinite radius;
   // global_: unplaced_ and unbounded_ merged (those every placed sender reaches in receiver terms).
   // A radius is the config's, the same at every step: read from the views only when the
-  // agents change.
+  // agents change. Usually no agent gained or lost its place since the last update: a pass
+  // without branches tells, and the lists then stand.
   void classify(const ascari::AgentStates& states) {
     const std::span<const ascari::AgentView> agents = states.agents;
+    const std::size_t n = agents.size();
+    places_.points = states.positions;
+    if (places_.radii.size() != n) {
+      places_.radii.resize(n);
+      for (AgentId a = 0; a < n; ++a) places_.radii[a] = agents[a].radius;
+      was_placed_.assign(n, 2);  // neither placed nor not: every agent is classified below
+    }
+    bool changed = false;
+    for (std::size_t a = 0; a < n; ++a) changed |= placeable(places_.points[a]) != was_placed_[a];
+    if (!changed) return;
     placed_.clear();
     unplaced_.clear();
     unbounded_.clear();
-    places_.points = states.positions;
-    if (places_.radii.size() != agents.size()) {
-      places_.radii.resize(agents.size());
-      for (AgentId a = 0; a < agents.size(); ++a) places_.radii[a] = agents[a].radius;
-    }
-    for (AgentId a = 0; a < agents.size(); ++a) {
-      if (placeable(places_.points[a])) {
+    for (AgentId a = 0; a < n; ++a) {
+      was_placed_[a] = placeable(places_.points[a]);
+      if (was_placed_[a]) {
         placed_.push_back(a);
         if (!std::isfinite(places_.radii[a])) unbounded_.push_back(a);
       } else {
@@ -522,6 +530,7 @@ private:
 
   RangeParameters parameters_;
   Places places_;  // this update's
+  std::vector<std::uint8_t> was_placed_;  // per agent, at the last classify()
   Grid grid_;
   std::size_t reserved_ = 0;
   std::vector<AgentId> placed_, unplaced_, unbounded_, global_;
