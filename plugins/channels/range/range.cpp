@@ -120,10 +120,10 @@ public:
     const std::size_t n = places.points.size();
     for (AgentId a = 0; a < n; ++a) {
       const ascari::Position& v = places.points[a];
+      // The radius came with the layout: it is the same at every step.
       Entry& e = entries_[slot_of_[a]];
       e.x = v.x;
       e.y = v.y;
-      e.radius = places.radii[a];
       const double cx = coordinate(v.x, x0), cy = coordinate(v.y, y0);
       std::uint32_t c = parked;
       if (cx >= 0 && cx < columns && cy >= 0 && cy < rows) {  // the usual case; false for NaN and infinities
