@@ -258,8 +258,7 @@ private:
   std::vector<Position> positions_;
   std::vector<double> headings_;
   std::vector<std::pair<std::size_t, std::size_t>> xy_;  // per agent: indices of its x and y states
-  // Per agent: the index of its theta state (its state's size when absent); apart from xy_, and
-  // small, since routing reads it for one receiver after another.
+  // Per agent: the index of its theta state (its state's size when absent), for headings_.
   std::vector<std::uint32_t> theta_;
   std::vector<std::uint8_t> real_;  // per agent: 1 for a real agent (SIMULATED: 0); empty when none is
   std::vector<AgentId> sending_;  // the step's senders, on any topic

@@ -337,7 +337,7 @@ public:
     classify(states);
     if (placed_.empty()) return;  // nobody can be placed: nobody is restricted
     if (unbounded_.size() == placed_.size()) return;  // no finite circle: nobody is restricted
-    grid_.update(places_, cell_size());
+    grid_.update(places_, cell_);
     const Area area = parameters_.area;
     const bool inverted = area == Area::receiver || area == Area::either || (area == Area::both && !unbounded_.empty());
     if (inverted) invert(n);
@@ -403,8 +403,8 @@ private:
   }
 
   // placed_: finite x and y; unplaced_: the rest; unbounded_: placed with infinite radius;
-  // global_: unplaced_ and unbounded_ merged (those every placed sender reaches in receiver terms).
-  // A radius is the config's, the same at every step: read from the views only when the
+  // global_: unplaced_ and unbounded_ merged (those every placed sender reaches in receiver terms);
+  // cell_, the grid's cell size, from the placed agents' radii. A radius is the config's, the same at every step: read from the views only when the
   // agents change. Usually no agent gained or lost its place since the last update: a pass
   // without branches tells, and the lists then stand.
   void classify(const ascari::AgentStates& states) {
@@ -432,17 +432,12 @@ private:
       }
     }
     merge_into(global_, unplaced_, unbounded_);
+    cell_ = median_radius();
   }
 
   // The median finite radius of the placed agents (the grid adjusts it to its box). Radii
   // come from the config, so it changes only when the placed agents do; any cell size gives
   // the same result, only slower.
-  double cell_size() {
-    if (placed_ == cell_placed_) return cell_;
-    cell_placed_ = placed_;
-    cell_ = median_radius();
-    return cell_;
-  }
   double median_radius() {
     radii_.clear();
     for (AgentId a : placed_)
@@ -535,8 +530,7 @@ private:
   std::size_t reserved_ = 0;
   std::vector<AgentId> placed_, unplaced_, unbounded_, global_;
   std::vector<double> radii_;
-  std::vector<AgentId> cell_placed_;  // placed_ when cell_ was computed
-  double cell_ = 1.0;
+  double cell_ = 1.0;  // the placed agents' median radius, at the last classification
   std::vector<AgentId> near_;  // invert()'s look-ups, room for everyone
   std::vector<Scratch> scratch_;  // per worker of updateRows()
   bool restricting_ = false;      // this step's updateFilter() left rows to restrict
